@@ -12,6 +12,11 @@ import typer
 
 app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True)
 
+
+@app.callback()
+def _root() -> None:
+    """Elastic creases and furrows (Karpitschka, Eggers, Pandey & Snoeijer, PRL 2017)."""
+
 # (module, attribute, sub-command name); a missing module is skipped so that partial installs still run.
 _SUBAPPS = [
     ("crease.furrow_cli", "app", None),

@@ -1,0 +1,477 @@
+"""Fits of the paper's scaling laws on a saved branch (``branch.nc``), simulation or experiment alike.
+
+Everything here reads the dataset described in ``docs/run-directory.md`` and nothing else (no solver
+internals), so a fit can be redone, or an experiment analysed, without re-solving. All results are
+reported in units of the inclusion gap ``ell`` (``ds.attrs["ell"]``, metres in the file):
+
+- tip-curvature divergence, paper eq. (1): ``kappa ell = k ((d_c - d)/ell)^-n``, fitted with ``n`` free
+  and with ``n = 2`` fixed (:func:`curvature_fits`);
+- similarity collapse of the furrow profiles, paper eq. (4): ``y kappa^(1/2) = Phi(x kappa^(3/4); a)``
+  with one common opening parameter ``a`` (:func:`similarity_fit`);
+- fold length, paper eq. (2): ``L = c sqrt(ell (d - d0))`` on the creased steps (:func:`fold_length_fit`).
+
+Fit windows
+-----------
+Both the divergence law and the similarity form are asymptotic (valid as ``d -> d_c``, i.e. as the tip
+sharpens), so by default only the sharp end of the branch is used:
+
+- curvature: the usable steps whose ``kappa`` lies within the top ``kappa_decades`` (default 1) decade(s)
+  of the largest measured ``kappa``; if that leaves fewer than ``MIN_WINDOW_POINTS`` steps, the
+  ``MIN_WINDOW_POINTS`` sharpest steps are used instead. A window in ``d/ell`` may be given explicitly.
+- similarity: ``n_profiles`` steps spread evenly in ``log kappa`` over the same top decade; on each
+  profile only the points with ``|xi| <= xi_max`` (default 5: the rounded tip and the crossover to the
+  ``y = (a x)^(2/3)`` flanks, which is what constrains ``a``) **and** ``|x| <= x_max ell`` (default 0.25:
+  the local cusp expansion, paper eq. (3), is a Taylor expansion about the tip and holds only where
+  ``x`` is small compared with the outer length ``ell``) enter the fit.
+
+A step is *usable* if ``d`` and ``kappa`` are finite, ``kappa > 0``, it is not flagged unconverged
+(variable ``converged``, if present), and it is not a crease (``fold_length > 0``, if present).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from crease.errors import ConfigError
+from crease.theory.fits import fit_curvature_divergence, fit_fold_length
+from crease.theory.similarity import fit_similarity_family, rescale_profile, similarity_function
+
+log = logging.getLogger(__name__)
+
+#: The divergence law of paper eq. (1): kappa ell = k (d_c - d)^-2 (lengths in ell).
+PAPER_EXPONENT = 2.0
+#: Fewer usable points than this and a fit is not attempted (NaNs are returned).
+MIN_FIT_POINTS = 4
+#: The automatic curvature window is widened to at least this many of the sharpest steps.
+MIN_WINDOW_POINTS = 6
+#: Default width of the sharp end of the branch, in decades of kappa below the largest kappa.
+KAPPA_DECADES = 1.0
+#: Default similarity window: |xi| <= XI_MAX (xi = x kappa^(3/4), ell = 1) ...
+XI_MAX = 5.0
+#: ... and |x| <= X_MAX * ell (where the local cusp expansion about the tip holds).
+X_MAX = 0.25
+#: A profile with fewer points than this inside the similarity window is left out.
+MIN_PROFILE_POINTS = 5
+
+
+# ----------------------------------------------------------------------------------------------------
+# selection of steps
+# ----------------------------------------------------------------------------------------------------
+
+
+def branch_length_scale(ds: xr.Dataset) -> float:
+    """The length unit ``ell`` [m] of a branch (dataset attribute ``ell``).
+
+    Raises
+    ------
+    ConfigError
+        If the attribute is missing or not a positive finite number.
+    """
+    try:
+        ell = float(ds.attrs["ell"])
+    except (KeyError, TypeError, ValueError):
+        raise ConfigError("branch dataset: attribute 'ell' [m] (the length unit) is missing") from None
+    if not (math.isfinite(ell) and ell > 0):
+        raise ConfigError(f"branch dataset: attribute 'ell' must be a positive length in m, got {ell}")
+    return ell
+
+
+def _step_values(ds: xr.Dataset, name: str) -> np.ndarray | None:
+    """A per-step variable as a float array, or None if the dataset lacks it."""
+    if name not in ds.variables:
+        return None
+    return np.asarray(ds[name].values, dtype=float).reshape(-1)
+
+
+def converged_steps(ds: xr.Dataset) -> np.ndarray:
+    """Boolean mask over ``step``: False where the variable ``converged`` flags a failed step.
+
+    All True if the dataset has no ``converged`` variable (an experiment). A missing (NaN) flag counts
+    as unconverged.
+    """
+    n = ds.sizes["step"]
+    if "converged" not in ds.variables:
+        return np.ones(n, dtype=bool)
+    conv = np.asarray(ds["converged"].values).reshape(-1)
+    if conv.dtype == bool:
+        return conv.copy()
+    return np.nan_to_num(conv.astype(float), nan=0.0) != 0
+
+
+def usable_steps(ds: xr.Dataset) -> np.ndarray:
+    """Boolean mask over ``step``: the furrow steps a fit of ``kappa`` may use.
+
+    A step is usable if ``d`` and ``kappa`` are finite, ``kappa > 0``, the step is not flagged
+    unconverged (variable ``converged``, when present) and it is not a crease (``fold_length > 0``, when
+    present; a crease has no finite tip curvature).
+    """
+    d = _step_values(ds, "d")
+    kappa = _step_values(ds, "kappa")
+    if d is None or kappa is None:
+        raise ConfigError("branch dataset: variables 'd' and 'kappa' are required")
+    ok = np.isfinite(d) & np.isfinite(kappa) & (kappa > 0) & converged_steps(ds)
+    fold = _step_values(ds, "fold_length")
+    if fold is not None:
+        ok &= ~(np.nan_to_num(fold, nan=0.0) > 0)
+    return ok
+
+
+def sharp_end(kappa: np.ndarray, mask: np.ndarray, *, decades: float = KAPPA_DECADES,
+              min_points: int = MIN_WINDOW_POINTS) -> np.ndarray:
+    """Mask of the sharp end of a branch: ``kappa >= max(kappa) 10^-decades`` among ``mask``.
+
+    If fewer than ``min_points`` steps qualify, the ``min_points`` steps with the largest ``kappa``
+    (or all of ``mask``, if there are fewer) are taken instead.
+
+    Parameters
+    ----------
+    kappa : ndarray
+        Tip curvature per step (any unit).
+    mask : ndarray of bool
+        The usable steps (see :func:`usable_steps`).
+    decades : float
+        Width of the window in decades of ``kappa``.
+    min_points : int
+        Smallest number of steps in the window.
+    """
+    idx = np.flatnonzero(mask)
+    out = np.zeros_like(mask, dtype=bool)
+    if idx.size == 0:
+        return out
+    kmax = np.max(kappa[idx])
+    top = idx[kappa[idx] >= kmax * 10.0 ** (-decades)]
+    if top.size < min_points:
+        top = idx[np.argsort(kappa[idx])[::-1][:min_points]]
+    out[top] = True
+    return out
+
+
+def _window_mask(d_ell: np.ndarray, kappa: np.ndarray, usable: np.ndarray,
+                 window: tuple[float, float] | None, decades: float) -> np.ndarray:
+    """The steps of a curvature fit: an explicit ``window`` in ``d/ell``, or the sharp end."""
+    if window is None:
+        return sharp_end(kappa, usable, decades=decades)
+    lo, hi = (float(w) for w in window)
+    if not lo < hi:
+        raise ConfigError(f"curvature window: need d_min/ell < d_max/ell, got [{lo}, {hi}]")
+    return usable & (d_ell >= lo) & (d_ell <= hi)
+
+
+def spread_in_log(values: np.ndarray, n: int) -> np.ndarray:
+    """Indices of up to ``n`` distinct entries of ``values`` (> 0) spread evenly in ``log(values)``.
+
+    The largest and smallest values are always included; each target ``log`` value on an even grid
+    takes the nearest entry not yet taken. Returned sorted by increasing value.
+    """
+    values = np.asarray(values, dtype=float)
+    if values.size <= n:
+        return np.argsort(values)
+    logv = np.log(values)
+    free = np.ones(values.size, dtype=bool)
+    picked = []
+    for target in np.linspace(logv.min(), logv.max(), n):
+        cand = np.flatnonzero(free)
+        j = cand[np.argmin(np.abs(logv[cand] - target))]
+        free[j] = False
+        picked.append(j)
+    picked = np.asarray(picked)
+    return picked[np.argsort(values[picked])]
+
+
+def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *,
+                  decades: float = KAPPA_DECADES) -> np.ndarray:
+    """Step indices of the profiles used for the similarity collapse, sorted by increasing ``kappa``.
+
+    Up to ``n_profiles`` usable steps (:func:`usable_steps`) that have a surface profile, spread evenly
+    in ``log kappa`` over the sharp end of the branch (:func:`sharp_end` with ``decades``).
+    """
+    if "surface_x" not in ds.variables or "surface_y" not in ds.variables:
+        return np.zeros(0, dtype=int)
+    kappa = _step_values(ds, "kappa")
+    sx = np.asarray(ds["surface_x"].transpose("step", ...).values, dtype=float)
+    sy = np.asarray(ds["surface_y"].transpose("step", ...).values, dtype=float)
+    has_profile = (np.sum(np.isfinite(sx) & np.isfinite(sy), axis=1) >= MIN_PROFILE_POINTS)
+    ok = usable_steps(ds) & has_profile
+    sharp = np.flatnonzero(sharp_end(kappa, ok, decades=decades, min_points=n_profiles))
+    return sharp[spread_in_log(kappa[sharp], n_profiles)]
+
+
+# ----------------------------------------------------------------------------------------------------
+# curvature divergence, paper eq. (1)
+# ----------------------------------------------------------------------------------------------------
+
+
+def _nan_curvature(window: list[float], n_points: int) -> dict[str, Any]:
+    keys = ("k", "k_err", "d_c", "d_c_err", "exponent", "exponent_err", "k_fixed_exponent",
+            "d_c_fixed_exponent", "kappa_decades")
+    out: dict[str, Any] = {k: math.nan for k in keys}
+    out.update(n_points=0, n_window=n_points, window=window)
+    return out
+
+
+def curvature_fits(ds: xr.Dataset, *, window: tuple[float, float] | None = None,
+                   kappa_decades: float = KAPPA_DECADES) -> dict[str, Any]:
+    """Fit the divergence of the tip curvature, paper eq. (1), with ``n`` free and ``n = 2`` fixed.
+
+    Model (lengths in units of ``ell``, so ``k`` is dimensionless whatever ``n``)::
+
+        kappa ell = k ((d_c - d) / ell)^(-n)
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A branch (``d`` [m], ``kappa`` [1/m], attribute ``ell`` [m]; optional ``converged``,
+        ``fold_length``).
+    window : (float, float), optional
+        ``(d_min/ell, d_max/ell)``: fit the usable steps with ``d`` in this range. By default the sharp
+        end of the branch is fitted: the usable steps with ``kappa`` within ``kappa_decades`` of the
+        largest ``kappa`` (at least ``MIN_WINDOW_POINTS`` of the sharpest steps).
+    kappa_decades : float
+        Width of the automatic window in decades of ``kappa``.
+
+    Returns
+    -------
+    dict
+        ``k``, ``k_err``, ``d_c``, ``d_c_err`` (``d_c`` in units of ``ell``), ``exponent``,
+        ``exponent_err`` (``n`` free); ``k_fixed_exponent``, ``d_c_fixed_exponent`` (``n = 2``);
+        ``kappa_decades`` (``log10`` of the ``kappa`` range fitted), ``n_points`` (points the fit
+        used: the theory fit drops > 4 sigma outliers), ``n_window`` (usable points in the window),
+        ``window`` (``[d_min/ell, d_max/ell]`` of the window's points). All values are NaN if fewer
+        than ``MIN_FIT_POINTS`` usable points lie in the window (the fit with ``n`` free needs one
+        more: with exactly ``MIN_FIT_POINTS`` only the ``n = 2`` fit is made).
+    """
+    ell = branch_length_scale(ds)
+    d_ell = _step_values(ds, "d") / ell
+    kappa_ell = _step_values(ds, "kappa") * ell
+    usable = usable_steps(ds)
+    sel = _window_mask(d_ell, kappa_ell, usable, window, kappa_decades)
+    n = int(np.count_nonzero(sel))
+    if n == 0:
+        span = [float(w) for w in window] if window is not None else [math.nan, math.nan]
+    else:
+        span = [float(np.min(d_ell[sel])), float(np.max(d_ell[sel]))]
+    if n < MIN_FIT_POINTS:
+        log.warning("curvature fit: only %d usable points in the window %s; need %d", n, span,
+                    MIN_FIT_POINTS)
+        return _nan_curvature(span, n)
+    order = np.argsort(d_ell[sel])
+    d_fit, k_fit = d_ell[sel][order], kappa_ell[sel][order]
+    free = _divergence_fit(d_fit, k_fit, None)
+    fixed = _divergence_fit(d_fit, k_fit, PAPER_EXPONENT)
+    out = _nan_curvature(span, n)
+    if free is not None:
+        out.update(k=float(free.k), k_err=float(free.k_err), d_c=float(free.d_c),
+                   d_c_err=float(free.d_c_err), exponent=float(free.exponent),
+                   exponent_err=float(free.exponent_err), kappa_decades=float(free.kappa_range),
+                   n_points=int(free.n_points))
+    if fixed is not None:
+        out.update(k_fixed_exponent=float(fixed.k), d_c_fixed_exponent=float(fixed.d_c))
+        if free is None:
+            out.update(kappa_decades=float(fixed.kappa_range), n_points=int(fixed.n_points))
+    log.info("curvature fit on %d of %d points, d/ell in [%.4g, %.4g] (%.2f decades of kappa): "
+             "n = %.3f +- %.3f, k = %.4g, d_c/ell = %.5g", out["n_points"], n, span[0], span[1],
+             out["kappa_decades"], out["exponent"], out["exponent_err"], out["k"], out["d_c"])
+    return out
+
+
+def _divergence_fit(d_ell: np.ndarray, kappa_ell: np.ndarray, exponent: float | None):
+    """:func:`crease.theory.fits.fit_curvature_divergence` in units of ell, or None if it cannot fit.
+
+    With ``ell = 1`` passed to the fit, ``k`` is dimensionless for any ``n`` and ``d_c`` is in units of
+    ell. The theory fit needs ``n_parameters + 2`` points and rejects > 4 sigma outliers.
+    """
+    try:
+        return fit_curvature_divergence(d_ell, kappa_ell, 1.0, exponent=exponent)
+    except ConfigError as exc:
+        log.warning("curvature fit (n %s): %s", "free" if exponent is None else f"= {exponent}", exc)
+        return None
+
+
+# ----------------------------------------------------------------------------------------------------
+# similarity collapse, paper eqs. (3)-(4)
+# ----------------------------------------------------------------------------------------------------
+
+
+def tip_profile(ds: xr.Dataset, step: int) -> tuple[np.ndarray, np.ndarray]:
+    """The surface profile of one step measured from its tip, in units of ``ell``.
+
+    ``x`` is the distance from the axis (the tip lies on it) and ``y - y_tip`` the height above the tip
+    (positive away from it). The tip height is ``y_tip = -d`` (the contract of ``branch.nc``: ``d`` is
+    the deflection at the axis); if ``d`` is not finite, the first finite node (the one closest to the
+    axis) is used. Non-finite nodes are dropped.
+    """
+    ell = branch_length_scale(ds)
+    x = np.asarray(ds["surface_x"].isel(step=step).values, dtype=float)
+    y = np.asarray(ds["surface_y"].isel(step=step).values, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    d = float(ds["d"].values[step])
+    y_tip = -d if math.isfinite(d) else (y[np.argmin(np.abs(x))] if x.size else math.nan)
+    return x / ell, (y - y_tip) / ell
+
+
+def similarity_window(x: np.ndarray, y: np.ndarray, kappa: float, *, xi_max: float = XI_MAX,
+                      x_max: float = X_MAX) -> tuple[np.ndarray, np.ndarray]:
+    """The part of a tip profile where the local cusp analysis applies.
+
+    Keeps the points with ``|xi| = |x| kappa^(3/4) <= xi_max`` and ``|x| <= x_max`` (all lengths in
+    units of ``ell``, ``kappa`` in ``1/ell``).
+    """
+    xi = np.abs(x) * kappa ** 0.75
+    keep = (xi <= xi_max) & (np.abs(x) <= x_max)
+    return x[keep], y[keep]
+
+
+def collapse_residual(x: np.ndarray, y: np.ndarray, kappa: float, a: float) -> float:
+    """Rms distance of one rescaled tip profile from the similarity solution, ``rms(eta - Phi(xi; a))``.
+
+    ``x``, ``y`` are measured from the tip in units of ``ell`` and ``kappa`` in ``1/ell``; the result is
+    dimensionless (``eta = y kappa^(1/2)``).
+    """
+    xi, eta = rescale_profile(x, y, kappa)
+    return float(np.sqrt(np.mean((np.asarray(eta) - similarity_function(xi, a)) ** 2)))
+
+
+def _nan_similarity() -> dict[str, Any]:
+    return {"a": math.nan, "a_err": math.nan, "a_err_profiles": math.nan, "residual": math.nan,
+            "n_profiles": 0, "residual_by_profile": [], "kappa_ell_by_profile": [],
+            "a_by_profile": [], "steps": [], "n_points": 0}
+
+
+def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MAX,
+                   x_max: float = X_MAX, kappa_decades: float = KAPPA_DECADES) -> dict[str, Any]:
+    """Fit one opening parameter ``a`` to the rescaled furrow profiles, paper eqs. (3)-(4).
+
+    Each selected profile (:func:`profile_steps`) is measured from its tip (:func:`tip_profile`),
+    restricted to the cusp window (:func:`similarity_window`) and rescaled with its own tip curvature,
+    in units where ``ell = 1``::
+
+        xi = x kappa^(3/4),  eta = y kappa^(1/2),  eta = Phi(xi; a),
+        xi^2 = 2 Phi (1 + Phi / (sqrt(2) a))^2.
+
+    ``a`` minimises ``sum (eta - Phi(xi; a))^2`` over all points (least squares in the rescaled
+    variables, so every profile counts alike in the collapse, whatever its ``kappa``; the tip
+    curvatures are taken as measured, not refitted).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A branch with ``surface_x``, ``surface_y`` [m] (dims ``step, node``), ``d``, ``kappa``, ``ell``.
+    n_profiles : int
+        Number of profiles, spread evenly in ``log kappa`` over the sharp end of the branch.
+    xi_max : float
+        Largest ``|xi|`` fitted (dimensionless, ``ell = 1``).
+    x_max : float
+        Largest ``|x|/ell`` fitted.
+    kappa_decades : float
+        Width of the sharp end of the branch, in decades of ``kappa``.
+
+    Returns
+    -------
+    dict
+        ``a``, ``a_err`` (in units where ``ell = 1``; the least-squares error with the tip curvatures
+        taken as exact), ``a_err_profiles`` (standard error of the mean of ``a_by_profile``: it also
+        carries the errors of the measured ``kappa``, which dominate in practice), ``residual`` (rms
+        of ``eta - Phi`` over all points), ``n_profiles``, ``residual_by_profile`` (rms of
+        ``eta - Phi(xi; a)`` of each profile, in the order of ``kappa_ell_by_profile``, increasing
+        ``kappa``), ``kappa_ell_by_profile``,
+        ``a_by_profile`` (``a`` fitted to each profile alone), ``steps`` (the step indices used),
+        ``n_points``, ``xi_max``, ``x_max``. NaNs if no profile has at least ``MIN_PROFILE_POINTS``
+        points in the window.
+
+    Notes
+    -----
+    Pre-asymptotic corrections to the local cusp form (e.g. the next order ``s^4`` of the expansion
+    about the tip, which in similarity variables fades as ``kappa^(-1/2)``) show up in two ways: the
+    least sharp profiles lie furthest from the common ``Phi`` (``residual_by_profile``), and the
+    opening fitted to each profile alone drifts towards its asymptotic value as ``kappa`` grows
+    (``a_by_profile``). With one common ``a`` the residual of the sharpest profiles levels off at the
+    bias of ``a`` that the blunter profiles cause, so ``a_by_profile`` is the cleaner convergence test.
+    """
+    ell = branch_length_scale(ds)
+    profiles, kappas, steps = [], [], []
+    for step in profile_steps(ds, n_profiles, decades=kappa_decades):
+        kappa_ell = float(ds["kappa"].values[step]) * ell
+        x, y = tip_profile(ds, int(step))
+        x, y = similarity_window(x, y, kappa_ell, xi_max=xi_max, x_max=x_max)
+        if x.size < MIN_PROFILE_POINTS:
+            log.info("similarity fit: step %d has only %d points in the window; left out", step, x.size)
+            continue
+        profiles.append((x, y))
+        kappas.append(kappa_ell)
+        steps.append(int(step))
+    out = _nan_similarity()
+    out.update(xi_max=float(xi_max), x_max=float(x_max))
+    if not profiles:
+        log.warning("similarity fit: no usable profile")
+        return out
+    fit = fit_similarity_family(profiles, kappas, cost_units="rescaled")
+    a = float(fit.a)
+    by_profile = [collapse_residual(x, y, kappa_ell, a) for (x, y), kappa_ell in zip(profiles, kappas)]
+    a_by_profile = [float(fit_similarity_family([p], [k], a0=a, cost_units="rescaled").a)
+                    for p, k in zip(profiles, kappas)]
+    a_err_profiles = (float(np.std(a_by_profile, ddof=1) / math.sqrt(len(a_by_profile)))
+                      if len(a_by_profile) > 1 else math.nan)
+    out.update(a=a, a_err=float(fit.a_err), a_err_profiles=a_err_profiles,
+               residual=float(fit.residual), n_profiles=len(profiles),
+               residual_by_profile=by_profile, kappa_ell_by_profile=kappas,
+               a_by_profile=a_by_profile, steps=steps, n_points=int(fit.n_points))
+    log.info("similarity fit on %d profiles (kappa ell %.3g-%.3g): a = %.4g +- %.2g, rms %.3g",
+             len(profiles), kappas[0], kappas[-1], a, out["a_err"], out["residual"])
+    return out
+
+
+# ----------------------------------------------------------------------------------------------------
+# fold length, paper eq. (2)
+# ----------------------------------------------------------------------------------------------------
+
+
+def fold_length_fit(ds: xr.Dataset) -> dict[str, Any] | None:
+    """Fit ``L = c sqrt(ell (d - d0))``, paper eq. (2), on the creased steps (``fold_length > 0``).
+
+    Unconverged steps (variable ``converged``) are skipped. Lengths in units of ``ell``, so ``c`` is
+    dimensionless.
+
+    Returns
+    -------
+    dict or None
+        ``c``, ``c_err``, ``d0``, ``d0_err`` (``d0`` in units of ``ell``), ``residual`` (rms of
+        ``L/ell``), ``n_points``, ``window`` (``[d_min/ell, d_max/ell]``); None if the dataset has no
+        ``fold_length`` or fewer than ``MIN_FIT_POINTS`` creased steps.
+    """
+    fold = _step_values(ds, "fold_length")
+    if fold is None:
+        return None
+    ell = branch_length_scale(ds)
+    d_ell = _step_values(ds, "d") / ell
+    L_ell = fold / ell
+    sel = np.isfinite(d_ell) & np.isfinite(L_ell) & (L_ell > 0) & converged_steps(ds)
+    n = int(np.count_nonzero(sel))
+    if n < MIN_FIT_POINTS:
+        return None
+    fit = fit_fold_length(d_ell[sel], L_ell[sel], 1.0)
+    return {"c": float(fit.c), "c_err": float(fit.c_err), "d0": float(fit.d0),
+            "d0_err": float(fit.d0_err), "residual": float(fit.residual), "n_points": n,
+            "window": [float(np.min(d_ell[sel])), float(np.max(d_ell[sel]))]}
+
+
+def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
+    """All fits of one branch, with default windows: the ``fits`` entry of ``summary.json``.
+
+    Returns
+    -------
+    dict
+        ``{"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}``, plus
+        ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS`` creased
+        steps.
+    """
+    out: dict[str, Any] = {"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}
+    fold = fold_length_fit(ds)
+    if fold is not None:
+        out["fold_length"] = fold
+    return out

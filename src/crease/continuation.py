@@ -1,0 +1,231 @@
+"""Quasi-static deflation of the inclusion: adaptive steps in the volume, monitors, stop reasons.
+
+The load parameter is the inclusion volume fraction V/V0 (liquid model: the prescribed volume; the
+contracting model: the volume of the shrunk wall). Each step is predicted by linear extrapolation of the
+last two states (secant predictor), corrected by Newton, cut back on failure and grown when Newton
+converges in few iterations. After each converged step the monitors look for the reasons a furrow run
+ends (DESIGN.md section 5) *before* Newton fails:
+
+``wall_instability``   an element at the inclusion wall has (nearly) inverted: the wall creases
+``surface_folding``    the free surface folds at the mesh scale (local surface stretch collapses, or a
+                       surface point crosses the symmetry line x = 0, or the tip curvature turns negative)
+``target_reached``     V/V0 reached ``final_volume``
+``max_curvature``      kappa * ell reached ``max_curvature``
+``limit_point``        the step size collapsed although Newton converges (the load path turns)
+``solver_failure``     Newton failed at the smallest step with no monitor triggered
+``max_steps``          the step budget ran out
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import ngsolve as ngs
+
+from crease.errors import ConvergenceError
+from crease.model import InclusionModel
+from crease.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
+from crease.solver import NewtonSolver
+
+log = logging.getLogger(__name__)
+
+#: an element whose mean det F falls below this has (nearly) inverted
+MIN_DET_F = 0.2
+#: surface stretch below which the free surface is taken to have folded at the mesh scale; below
+#: Biot's plane-strain surface-instability stretch 0.544, which a smooth furrow cannot reach
+MIN_SURFACE_STRETCH = 0.5
+#: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
+#: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
+#: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
+WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
+
+
+@dataclass
+class StepRecord:
+    """Observables of one converged step, in units of ell and mu."""
+
+    step: int
+    volume_fraction: float
+    volume: float
+    pressure: float
+    d: float
+    kappa: float
+    kappa_resolved: bool
+    energy: float
+    newton_iterations: int
+    min_det_F: float
+    min_surface_stretch: float
+    wall_min_stretch: float
+    surface_x: np.ndarray = field(repr=False)
+    surface_y: np.ndarray = field(repr=False)
+    wall_s: float = 0.0
+
+
+@dataclass
+class StopInfo:
+    reason: str
+    message: str
+    where: tuple[float, float] | None = None
+    details: dict = field(default_factory=dict)
+
+
+class Deflation:
+    """Drives one ``InclusionModel`` from its current state towards ``final_volume``."""
+
+    def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
+                 initial_step: float, max_step: float, min_step: float, max_steps: int):
+        self.model = model
+        self.solver = NewtonSolver(model.lagrangian, model.state)
+        self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
+        self.final_volume = final_volume
+        self.max_curvature = max_curvature
+        self.step_size = initial_step
+        self.max_step = max_step
+        self.min_step = min_step
+        self.max_steps = max_steps
+        self._l2 = ngs.L2(model.mesh, order=0)
+        self._detf = ngs.GridFunction(self._l2)
+        self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
+        self._prev_vec: np.ndarray | None = None
+        self._prev_load: float | None = None
+
+    # --- load ---------------------------------------------------------------------------------
+    def set_load(self, fraction: float) -> None:
+        m = self.model
+        if m.inclusion == "liquid":
+            m.v_target.Set(fraction * m.reference_volume)
+        else:
+            m.set_wall_contraction(fraction ** (1.0 / (3 if m.axisymmetric else 2)))
+
+    # --- one step -----------------------------------------------------------------------------
+    def observe(self, step: int, fraction: float, iterations: int) -> StepRecord:
+        m = self.model
+        ux, uy = m.state.components[0], m.state.components[1]
+        x, y = self.sampler.deformed(m.mesh, ux, uy)
+        kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.n_vertices_near_tip)
+        self._detf.Set(m.det_F())
+        return StepRecord(
+            step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
+            d=deflection(y), kappa=kappa, kappa_resolved=resolved, energy=m.energy(),
+            newton_iterations=iterations, min_det_F=float(self._detf.vec.FV().NumPy().min()),
+            min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
+            wall_min_stretch=self.wall_min_stretch(), surface_x=x, surface_y=y,
+        )
+
+    def _wall_stretches(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean stretch of each wall segment along the wall (the hoop compression in 2D), and its index."""
+        m = self.model
+        ux, uy = m.state.components[0], m.state.components[1]
+        bnd = m.mesh.Boundaries("inclusion")
+        vals = ngs.Integrate(m._deformed_line_element(ux, uy), m.mesh, definedon=bnd, element_wise=True)
+        lens = ngs.Integrate(ngs.CF(1.0), m.mesh, definedon=bnd, element_wise=True)
+        v, l_ = vals.NumPy(), lens.NumPy()
+        mask = l_ > 0
+        return v[mask] / l_[mask], np.nonzero(mask)[0]
+
+    def wall_min_stretch(self) -> float:
+        st, _ = self._wall_stretches()
+        return float(st.min()) if st.size else float("nan")
+
+    def _wall_min_location(self) -> tuple[float, float]:
+        st, idx = self._wall_stretches()
+        el = list(self.model.mesh.Elements(ngs.BND))[int(idx[int(np.argmin(st))])]
+        return _element_center(self.model.mesh, el)
+
+    def check(self, rec: StepRecord, prev: StepRecord | None) -> StopInfo | None:
+        """The monitors; None if the step is healthy."""
+        if rec.min_det_F < MIN_DET_F:
+            i = int(np.argmin(self._detf.vec.FV().NumPy()))
+            where = tuple(self._centers[i])
+            wall = self._distance_to_wall(where) < self._distance_to_top(where)
+            reason = "wall_instability" if wall else "surface_folding"
+            return StopInfo(reason, f"element at X = ({where[0]:.4g}, {where[1]:.4g}) ell has det F = "
+                            f"{rec.min_det_F:.3g}; wall stretch {rec.wall_min_stretch:.3f}", where,
+                            {"min_det_F": rec.min_det_F, "wall_min_stretch": rec.wall_min_stretch})
+        if self.model.inclusion == "liquid" and rec.wall_min_stretch < WALL_CREASE_STRETCH[self.model.geometry]:
+            return StopInfo("wall_instability", f"inclusion wall compressed to stretch "
+                            f"{rec.wall_min_stretch:.3f}, below its creasing threshold "
+                            f"{WALL_CREASE_STRETCH[self.model.geometry]:.3f}", self._wall_min_location(),
+                            {"wall_min_stretch": rec.wall_min_stretch})
+        st = surface_stretch(self.sampler.X, rec.surface_x, rec.surface_y)
+        if st.min() < MIN_SURFACE_STRETCH or rec.surface_x.min() < -1e-9 * max(1.0, abs(rec.surface_x).max()):
+            i = int(np.argmin(st))
+            where = (float(self.sampler.X[i]), float(self.model.domain.thickness))
+            return StopInfo("surface_folding", f"free surface folds near X = {where[0]:.4g} ell (local "
+                            f"stretch {st.min():.3f}, min x = {rec.surface_x.min():.2e})", where,
+                            {"min_surface_stretch": float(st.min())})
+        if prev is not None and math.isfinite(prev.kappa) and not (rec.kappa > 0):
+            return StopInfo("surface_folding", "tip curvature lost (the tip folds at the mesh scale)",
+                            (0.0, self.model.domain.thickness), {"last_kappa": prev.kappa})
+        if rec.kappa >= self.max_curvature:
+            return StopInfo("max_curvature", f"kappa*ell = {rec.kappa:.4g} reached {self.max_curvature:g}")
+        if rec.volume_fraction <= self.final_volume * (1 + 1e-12):
+            return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
+        return None
+
+    def _distance_to_wall(self, p) -> float:
+        d = self.model.domain
+        return abs(math.hypot(p[0], p[1] - d.center_height) - d.radius)
+
+    def _distance_to_top(self, p) -> float:
+        return abs(self.model.domain.thickness - p[1])
+
+    # --- the loop -----------------------------------------------------------------------------
+    def run(self, start_fraction: float, start_step: int, *, prev: StepRecord | None = None,
+            on_step: Callable[[StepRecord], None] | None = None) -> StopInfo:
+        fraction, step = start_fraction, start_step
+        m = self.model
+        backup = m.state.vec.CreateVector()
+        while True:
+            if step - start_step >= self.max_steps:
+                return StopInfo("max_steps", f"{self.max_steps} steps taken")
+            target = max(fraction - self.step_size, self.final_volume)
+            backup.data = m.state.vec
+            self._predict(fraction, target)
+            self.set_load(target)
+            t = time.perf_counter()
+            try:
+                report = self.solver.solve(step=step + 1)
+            except ConvergenceError as exc:
+                m.state.vec.data = backup
+                self.step_size *= 0.5
+                log.debug("cut back to %g: %s", self.step_size, exc)
+                if self.step_size < self.min_step:
+                    # Newton fails at ever smaller steps: report what the state looked like
+                    stop = self.check(prev, None) if prev is not None else None
+                    if stop is not None:
+                        return stop
+                    return StopInfo("solver_failure", f"{exc} (step size below {self.min_step:g})",
+                                    details={"last_volume_fraction": fraction})
+                continue
+            self._prev_vec, self._prev_load = backup.FV().NumPy().copy(), fraction
+            fraction, step = target, step + 1
+            rec = self.observe(step, fraction, report.iterations)
+            rec.wall_s = time.perf_counter() - t
+            stop = self.check(rec, prev)
+            if on_step is not None:
+                on_step(rec)
+            prev = rec
+            if stop is not None:
+                return stop
+            if report.iterations <= 4:
+                self.step_size = min(self.step_size * 1.5, self.max_step)
+            elif report.iterations >= 8:
+                self.step_size *= 0.7
+
+    def _predict(self, current: float, target: float) -> None:
+        """Secant predictor: extrapolate the last two converged states linearly in the load."""
+        if self._prev_vec is None or self._prev_load is None or self._prev_load == current:
+            return
+        cur = self.model.state.vec.FV().NumPy()
+        cur += (cur - self._prev_vec) * ((target - current) / (current - self._prev_load))
+
+
+def _element_center(mesh: ngs.Mesh, el) -> tuple[float, float]:
+    pts = np.array([mesh.vertices[v.nr].point for v in el.vertices])
+    return tuple(pts.mean(axis=0))

@@ -1,0 +1,280 @@
+"""The furrow job: deflate a liquid inclusion below a free surface and record the furrow branch.
+
+config -> geometry (mesh) -> model (Lagrangian) -> continuation (steps, monitors) -> observables -> io
+(run directory) -> analysis (fits) and plots (figures, from the saved files only).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from crease import io
+from crease.config import FurrowConfig
+from crease.errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+_PROFILE_VARS = ("surface_x", "surface_y")
+
+
+@dataclass
+class FurrowResult:
+    """What a furrow run saved: the run directory, the branch, the summary."""
+
+    path: Path
+    branch: xr.Dataset
+    summary: dict
+    config: FurrowConfig = field(repr=False)
+
+    @property
+    def stop_reason(self) -> str:
+        return self.summary["stop_reason"]
+
+
+def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
+    """Step records (units of ell, mu) -> the ``branch.nc`` dataset in SI units."""
+    ell, mu = cfg.ell, cfg.modulus
+    vol_dim = 3 if cfg.geometry == "axisym" else 2
+    steps = np.array([r.step for r in records], dtype=int)
+
+    def col(name):
+        return np.array([getattr(r, name) for r in records], dtype=float)
+
+    spec = {
+        "d": (col("d") * ell, "m", "deflection of the free surface on the axis, positive inward"),
+        "kappa": (col("kappa") / ell, "1/m", "tip curvature in the image (meridional) plane"),
+        "pressure": (col("pressure") * mu, "Pa", "inclusion pressure minus atmospheric"),
+        "volume": (col("volume") * ell**vol_dim, f"m^{vol_dim}",
+                   "whole inclusion volume" + (" per unit depth" if vol_dim == 2 else "")),
+        "volume_fraction": (col("volume_fraction"), "1", "V / V0"),
+        "energy": (col("energy") * mu * ell**vol_dim, "J/m" if vol_dim == 2 else "J",
+                   "elastic + surface energy of the whole body"),
+        "newton_iterations": (col("newton_iterations"), "1", "Newton iterations of the step"),
+        "min_det_F": (col("min_det_F"), "1", "smallest element-mean det F"),
+        "min_surface_stretch": (col("min_surface_stretch"), "1", "smallest stretch along the free surface"),
+        "wall_min_stretch": (col("wall_min_stretch"), "1", "smallest stretch along the inclusion wall"),
+        "kappa_resolved": (col("kappa_resolved"), "1", "1 if the tip fit window holds enough mesh nodes"),
+        "fold_length": (np.zeros(len(records)), "m", "fold length L (0: furrow, no self-contact)"),
+        "converged": (np.ones(len(records)), "1", "1 for a converged equilibrium"),
+        "step_wall_s": (col("wall_s"), "s", "wall time of the step"),
+    }
+    data = {k: ("step", v, {"units": u, "long_name": n}) for k, (v, u, n) in spec.items()}
+    for name in _PROFILE_VARS:
+        arr = np.array([getattr(r, name) for r in records]) * ell
+        data[name] = (("step", "node"), arr, {"units": "m", "long_name": f"deformed free surface {name[-1]}"
+                      " (x from the axis, y from the reference level, up positive)"})
+    ds = xr.Dataset(data, coords={"step": steps})
+    ds.attrs.update(kind="furrow", geometry=cfg.geometry, inclusion=cfg.inclusion, ell=ell, mu=mu,
+                    radius=cfg.radius * 1e-3, surface_tension=cfg.surface_tension)
+    return ds
+
+
+class _Checkpoint:
+    """Per-step resume data: the state vector, the records so far, the continuation state."""
+
+    def __init__(self, rd: io.RunDirectory, cfg: FurrowConfig, ndof: int):
+        self.dir = rd.checkpoint
+        self.cfg = cfg
+        self.ndof = ndof
+
+    def save(self, vec: np.ndarray, records: list, fraction: float, step_size: float) -> None:
+        self.dir.mkdir(parents=True, exist_ok=True)
+        io._atomic_write(self.dir / "state.npy", lambda p: np.save(open(p, "wb"), vec))
+        io.write_dataset_atomic(self.dir / "records.nc", records_to_dataset(records, self.cfg))
+        io.write_json_atomic(self.dir / "meta.json", {
+            "config": self.cfg.to_dict(), "ndof": self.ndof, "fraction": fraction,
+            "step": records[-1].step, "step_size": step_size})
+
+    def load(self):
+        """(vec, records, fraction, step_size) or None if absent or from another configuration."""
+        meta_path = self.dir / "meta.json"
+        if not meta_path.exists():
+            return None
+        meta = json.loads(meta_path.read_text())
+        if meta["config"] != json.loads(json.dumps(io._jsonable(self.cfg.to_dict()))) or meta["ndof"] != self.ndof:
+            log.warning("checkpoint in %s is from another configuration: starting afresh", self.dir)
+            return None
+        vec = np.load(self.dir / "state.npy")
+        records = _records_from_dataset(io.read_dataset(self.dir / "records.nc"), self.cfg)
+        return vec, records, meta["fraction"], meta["step_size"]
+
+
+def _records_from_dataset(ds: xr.Dataset, cfg: FurrowConfig) -> list:
+    from crease.continuation import StepRecord
+
+    ell, mu = cfg.ell, cfg.modulus
+    vol_dim = 3 if cfg.geometry == "axisym" else 2
+    out = []
+    for i, step in enumerate(ds["step"].values):
+        g = lambda k: float(ds[k].values[i])  # noqa: E731
+        out.append(StepRecord(
+            step=int(step), volume_fraction=g("volume_fraction"), volume=g("volume") / ell**vol_dim,
+            pressure=g("pressure") / mu, d=g("d") / ell, kappa=g("kappa") * ell,
+            kappa_resolved=bool(g("kappa_resolved")), energy=g("energy") / (mu * ell**vol_dim),
+            newton_iterations=int(g("newton_iterations")), min_det_F=g("min_det_F"),
+            min_surface_stretch=g("min_surface_stretch"), wall_min_stretch=g("wall_min_stretch"),
+            surface_x=ds["surface_x"].values[i] / ell, surface_y=ds["surface_y"].values[i] / ell,
+            wall_s=g("step_wall_s")))
+    return out
+
+
+def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furrow", *,
+               progress: bool = True, threads: int = 2, snapshots: int = 5,
+               on_step: Callable | None = None) -> FurrowResult:
+    """Run (or resume) a furrow simulation and write its run directory; returns the saved result."""
+    import ngsolve as ngs
+
+    from crease.continuation import Deflation
+    from crease.geometry.inclusion import inclusion_mesh
+    from crease.model import InclusionModel
+
+    cfg = config or FurrowConfig.from_preset("fig2")
+    cfg.validate()
+    rd = io.RunDirectory.prepare(out)
+    t_start = time.perf_counter()
+    ngs.SetNumThreads(threads)
+    io.write_toml_atomic(rd.config, cfg.to_dict())
+
+    t = time.perf_counter()
+    domain = cfg.domain
+    mesh = inclusion_mesh(domain, tip_size=cfg.tip_size, surface_size=cfg.surface_size,
+                          refine_width=cfg.refine_width, order=cfg.order)
+    t_mesh = time.perf_counter() - t
+    model = InclusionModel(mesh=mesh, domain=domain, geometry=cfg.geometry,
+                           surface_tension=cfg.surface_tension_nd, inclusion=cfg.inclusion, order=cfg.order)
+    deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
+                          initial_step=cfg.initial_step, max_step=cfg.max_step, min_step=cfg.min_step,
+                          max_steps=cfg.max_steps)
+    ckpt = _Checkpoint(rd, cfg, model.space.ndof)
+    resumed = ckpt.load()
+    records: list = []
+    fraction, start_step = 1.0, 0
+    if resumed is not None:
+        vec, records, fraction, deflation.step_size = resumed
+        model.state.vec.FV().NumPy()[:] = vec
+        deflation.set_load(fraction)
+        start_step = records[-1].step
+        log.info("resumed from step %d (V/V0 = %.4g)", start_step, fraction)
+    else:
+        records.append(deflation.observe(0, 1.0, 0))
+
+    snapshot_every = max(1, int(round((1 - cfg.final_volume) / cfg.max_step / max(snapshots - 1, 1))))
+    rd.fields.mkdir(exist_ok=True)
+    vtk = _VtkWriter(model, rd.fields)
+
+    bar = _progress(progress)
+    task = bar.add_task("furrow", total=None) if bar else None
+
+    def step_done(rec):
+        records.append(rec)
+        ckpt.save(model.state.vec.FV().NumPy(), records, rec.volume_fraction, deflation.step_size)
+        if rec.step % snapshot_every == 0:
+            vtk.write(rec.step)
+        if bar:
+            bar.update(task, advance=1, description=f"step {rec.step}  V/V0 {rec.volume_fraction:.3f}  "
+                       f"d/ell {rec.d:.4f}  kappa*ell {rec.kappa:.4g}")
+        if on_step is not None:
+            on_step(rec)
+
+    try:
+        if bar:
+            bar.start()
+        stop = deflation.run(fraction, start_step, prev=records[-1], on_step=step_done)
+    finally:
+        if bar:
+            bar.stop()
+    vtk.write(records[-1].step, final=True)
+
+    ds = records_to_dataset(records, cfg)
+    io.write_dataset_atomic(rd.branch, ds)
+    fits = _fits(ds)
+    wall = time.perf_counter() - t_start
+    last = records[-1]
+    summary = {
+        "kind": "furrow",
+        "stop_reason": stop.reason,
+        "stop_message": stop.message,
+        "stop_where_ell": list(stop.where) if stop.where else None,
+        "stop_details": stop.details,
+        "steps": len(records) - 1,
+        "final": {"volume_fraction": last.volume_fraction, "d_over_ell": last.d, "kappa_ell": last.kappa,
+                  "pressure_over_mu": last.pressure},
+        "fits": fits,
+        "mesh": {"dofs": model.space.ndof, "elements": mesh.ne, "vertices": mesh.nv,
+                 "tip_size_ell": cfg.tip_size, "surface_size_ell": cfg.surface_size, "order": cfg.order},
+        "units": {"length": "ell", "ell_m": cfg.ell, "mu_Pa": cfg.modulus,
+                  "gamma_over_mu_ell": cfg.surface_tension_nd},
+        "timing": {"wall_s": wall, "mesh_s": t_mesh, **deflation.solver.timing,
+                   "newton_iterations": int(sum(r.newton_iterations for r in records))},
+        "resumed_from_step": start_step if resumed is not None else None,
+        "versions": io.versions(),
+    }
+    # figures come from the saved files only; the summary is written last
+    io.write_json_atomic(rd.path / ".fits.json", {"fits": fits})
+    _figures(rd, ds, fits)
+    (rd.path / ".fits.json").unlink(missing_ok=True)
+    io.write_json_atomic(rd.summary, summary)
+    if rd.checkpoint.exists():
+        import shutil
+
+        shutil.rmtree(rd.checkpoint)
+    return FurrowResult(path=rd.path, branch=ds, summary=summary, config=cfg)
+
+
+def _fits(ds: xr.Dataset) -> dict:
+    try:
+        from crease.analysis import analyse_branch
+    except ImportError:  # pragma: no cover - analysis is part of the package
+        return {}
+    try:
+        return analyse_branch(ds)
+    except Exception as exc:  # a fit must not lose a finished run; the reason goes into the summary
+        log.warning("fits failed: %s", exc)
+        return {"error": str(exc)}
+
+
+def _figures(rd: io.RunDirectory, ds: xr.Dataset, fits: dict) -> None:
+    try:
+        from crease import plots
+    except ImportError:  # pragma: no cover
+        return
+    rd.figures.mkdir(exist_ok=True)
+    try:
+        plots.curvature_figure(ds, fits, rd.figures / "curvature.png")
+        plots.profiles_figure(ds, fits, rd.figures / "profiles.png")
+    except Exception as exc:
+        log.warning("figures failed: %s", exc)
+
+
+class _VtkWriter:
+    """Field snapshots for ParaView: displacement, solid pressure, det F (warp by 'displacement')."""
+
+    def __init__(self, model, folder: Path):
+        import ngsolve as ngs
+
+        self.model = model
+        self.folder = folder
+        self._ngs = ngs
+
+    def write(self, step: int, final: bool = False) -> None:
+        ngs = self._ngs
+        m = self.model
+        name = str(self.folder / ("final" if final else f"step{step:05d}"))
+        ngs.VTKOutput(m.mesh, coefs=[m.displacement, m.solid_pressure, m.det_F()],
+                      names=["displacement", "pressure", "detF"], filename=name, subdivision=1).Do()
+
+
+def _progress(enabled: bool):
+    if not enabled:
+        return None
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    return Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), transient=False)

@@ -1,0 +1,108 @@
+"""The liquid-inclusion slab (DESIGN.md section 2), half-model with the symmetry axis at X = 0.
+
+Reference domain, in units of ell: the rectangle [0, W] x [0, H] minus the disk of radius R centred on
+the axis at height c, with H = 1 + c + R so that the top of the inclusion lies a distance 1 (= ell) below
+the free surface. Boundary names: ``top`` (free surface), ``axis`` (symmetry line), ``bottom`` and
+``wall`` (bonded), ``inclusion`` (the cavity wall). The mesh is graded towards the tip, the point
+(0, H) where the furrow forms: element size ``tip_size`` there, ``surface_size`` along the top within
+``refine_width`` of the axis, and netgen's grading in between.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import netgen.occ as occ
+import ngsolve as ngs
+
+from crease.errors import ConfigError
+
+
+@dataclass(frozen=True, kw_only=True)
+class InclusionDomain:
+    """Reference geometry in units of ell: radius R, centre height c, half-width W."""
+
+    radius: float
+    center_height: float = 0.0
+    half_width: float = 6.25
+
+    @property
+    def thickness(self) -> float:
+        """Gel thickness H = ell + c + R (in units of ell)."""
+        return 1.0 + self.center_height + self.radius
+
+    @property
+    def tip(self) -> tuple[float, float]:
+        """Reference position of the furrow tip, on the axis at the free surface."""
+        return (0.0, self.thickness)
+
+    def inclusion_volume(self, axisymmetric: bool) -> float:
+        """Reference volume of the whole inclusion (area per unit depth in plane strain), in ell^2 or
+        ell^3; the part of the disk below the container bottom is cut off."""
+        r, c = self.radius, self.center_height
+        if axisymmetric:
+            # sphere minus the cap below y = 0 (cap height r - c when c < r)
+            full = 4.0 / 3.0 * math.pi * r**3
+            if c >= r:
+                return full
+            hc = r - c
+            return full - math.pi * hc**2 * (3 * r - hc) / 3.0
+        full = math.pi * r**2
+        if c >= r:
+            return full
+        # circle minus the segment below y = 0
+        theta = 2.0 * math.acos(c / r)
+        return full - 0.5 * r**2 * (theta - math.sin(theta))
+
+    def validate(self) -> None:
+        if not self.radius > 0:
+            raise ConfigError(f"radius must be > 0 (got {self.radius})")
+        if not self.center_height > -self.radius:
+            raise ConfigError(
+                f"center height must be > -radius so that the inclusion is inside the gel "
+                f"(got c/ell = {self.center_height}, R/ell = {self.radius})"
+            )
+        if not self.half_width > 1.2 * self.radius:
+            raise ConfigError(
+                f"half-width must exceed 1.2 x radius so that the inclusion is clear of the side "
+                f"wall (got W/ell = {self.half_width}, R/ell = {self.radius})"
+            )
+
+
+def inclusion_mesh(
+    domain: InclusionDomain,
+    *,
+    tip_size: float = 1e-3,
+    surface_size: float = 0.02,
+    refine_width: float = 0.5,
+    inclusion_size: float | None = None,
+    max_size: float | None = None,
+    grading: float = 0.25,
+    order: int = 2,
+) -> ngs.Mesh:
+    """Mesh of the reference domain, curved to ``order`` on the inclusion wall (all sizes in ell)."""
+    domain.validate()
+    w, h, r, c = domain.half_width, domain.thickness, domain.radius, domain.center_height
+    xs = min(refine_width, 0.5 * w)
+    wp = occ.WorkPlane()
+    wp.MoveTo(0, 0).LineTo(w, 0, "bottom").LineTo(w, h, "wall").LineTo(xs, h, "top")
+    wp.LineTo(0, h, "top").LineTo(0, 0, "axis")
+    face = wp.Face()
+    disk = occ.Circle((0, c), r).Face()
+    disk.edges.name = "inclusion"
+    shape = face - disk
+    if inclusion_size is None:
+        inclusion_size = min(0.05, 0.05 * r * math.pi)
+    for edge in shape.edges:
+        if edge.name == "top" and edge.center.x < xs:
+            edge.maxh = surface_size
+        elif edge.name == "inclusion":
+            edge.maxh = inclusion_size
+    shape.vertices.Nearest((0.0, h, 0.0)).maxh = tip_size
+    if max_size is None:
+        max_size = min(0.5, 0.25 * h)
+    geo = occ.OCCGeometry(shape, dim=2)
+    mesh = ngs.Mesh(geo.GenerateMesh(maxh=max_size, grading=grading))
+    mesh.Curve(order)
+    return mesh
