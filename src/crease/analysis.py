@@ -1,31 +1,35 @@
-"""Fits of the paper's scaling laws on a saved branch (``branch.nc``), simulation or experiment alike.
+"""Fits of the paper's scaling laws on a saved branch (``branch.nc``), simulation or experiment.
 
 Everything here reads the dataset described in ``docs/run-directory.md`` and nothing else (no solver
 internals), so a fit can be redone, or an experiment analysed, without re-solving. All results are
 reported in units of the inclusion gap ``ell`` (``ds.attrs["ell"]``, metres in the file):
 
-- tip-curvature divergence, paper eq. (1): ``kappa ell = k ((d_c - d)/ell)^-n``, fitted with ``n`` free
-  and with ``n = 2`` fixed (:func:`curvature_fits`);
-- similarity collapse of the furrow profiles, paper eq. (4): ``y kappa^(1/2) = Phi(x kappa^(3/4); a)``
-  with one common opening parameter ``a`` (:func:`similarity_fit`);
-- fold length, paper eq. (2): ``L = c sqrt(ell (d - d0))`` on the creased steps (:func:`fold_length_fit`).
+- tip-curvature divergence, paper eq. (1): ``kappa ell = k ((d_c - d)/ell)^-n``, fitted with ``n``
+  free and with ``n = 2`` fixed (:func:`curvature_fits`);
+- similarity collapse of the furrow profiles, paper eq. (4):
+  ``y kappa^(1/2) = Phi(x kappa^(3/4); a)`` with one common opening parameter ``a``
+  (:func:`similarity_fit`);
+- fold length, paper eq. (2): ``L = c sqrt(ell (d - d0))`` on the creased steps
+  (:func:`fold_length_fit`).
 
 Fit windows
 -----------
-Both the divergence law and the similarity form are asymptotic (valid as ``d -> d_c``, i.e. as the tip
-sharpens), so by default only the sharp end of the branch is used:
+Both the divergence law and the similarity form are asymptotic (valid as ``d -> d_c``, i.e. as the
+tip sharpens), so by default only the sharp end of the branch is used:
 
-- curvature: the usable steps whose ``kappa`` lies within the top ``kappa_decades`` (default 1) decade(s)
-  of the largest measured ``kappa``; if that leaves fewer than ``MIN_WINDOW_POINTS`` steps, the
-  ``MIN_WINDOW_POINTS`` sharpest steps are used instead. A window in ``d/ell`` may be given explicitly.
+- curvature: the usable steps whose ``kappa`` lies within the top ``kappa_decades`` (default 1)
+  decade(s) of the largest measured ``kappa``; if that leaves fewer than ``MIN_WINDOW_POINTS``
+  steps, the ``MIN_WINDOW_POINTS`` sharpest steps are used instead. A window in ``d/ell`` may be
+  given explicitly.
 - similarity: ``n_profiles`` steps spread evenly in ``log kappa`` over the same top decade; on each
-  profile only the points with ``|xi| <= xi_max`` (default 5: the rounded tip and the crossover to the
-  ``y = (a x)^(2/3)`` flanks, which is what constrains ``a``) **and** ``|x| <= x_max ell`` (default 0.25:
-  the local cusp expansion, paper eq. (3), is a Taylor expansion about the tip and holds only where
-  ``x`` is small compared with the outer length ``ell``) enter the fit.
+  profile only the points with ``|xi| <= xi_max`` (default 5: the rounded tip and the crossover to
+  the ``y = (a x)^(2/3)`` flanks, which is what constrains ``a``) **and** ``|x| <= x_max ell``
+  (default 0.25: the local cusp expansion, paper eq. (3), is a Taylor expansion about the tip and
+  holds only where ``x`` is small compared with the outer length ``ell``) enter the fit.
 
 A step is *usable* if ``d`` and ``kappa`` are finite, ``kappa > 0``, it is not flagged unconverged
-(variable ``converged``, if present), and it is not a crease (``fold_length > 0``, if present).
+(variable ``converged``, if present) nor its curvature unresolved (``kappa_resolved``, if present),
+and it is not a crease (``fold_length > 0``, if present).
 """
 
 from __future__ import annotations
@@ -59,9 +63,9 @@ X_MAX = 0.25
 MIN_PROFILE_POINTS = 5
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # selection of steps
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def branch_length_scale(ds: xr.Dataset) -> float:
@@ -75,9 +79,11 @@ def branch_length_scale(ds: xr.Dataset) -> float:
     try:
         ell = float(ds.attrs["ell"])
     except (KeyError, TypeError, ValueError):
-        raise ConfigError("branch dataset: attribute 'ell' [m] (the length unit) is missing") from None
+        msg = "branch dataset: attribute 'ell' [m] (the length unit) is missing"
+        raise ConfigError(msg) from None
     if not (math.isfinite(ell) and ell > 0):
-        raise ConfigError(f"branch dataset: attribute 'ell' must be a positive length in m, got {ell}")
+        raise ConfigError(f"branch dataset: attribute 'ell' must be a positive length in m, "
+                          f"got {ell}")
     return ell
 
 
@@ -88,33 +94,43 @@ def _step_values(ds: xr.Dataset, name: str) -> np.ndarray | None:
     return np.asarray(ds[name].values, dtype=float).reshape(-1)
 
 
+def _flag(ds: xr.Dataset, name: str) -> np.ndarray:
+    """A per-step 0/1 flag as a boolean mask: True where set, all True if the variable is absent.
+
+    Stored as bool or as a number (NaN counts as not set).
+    """
+    if name not in ds.variables:
+        return np.ones(ds.sizes["step"], dtype=bool)
+    flag = np.asarray(ds[name].values).reshape(-1)
+    if flag.dtype == bool:
+        return flag.copy()
+    return np.nan_to_num(flag.astype(float), nan=0.0) != 0
+
+
 def converged_steps(ds: xr.Dataset) -> np.ndarray:
     """Boolean mask over ``step``: False where the variable ``converged`` flags a failed step.
 
-    All True if the dataset has no ``converged`` variable (an experiment). A missing (NaN) flag counts
-    as unconverged.
+    All True if the dataset has no ``converged`` variable (an experiment). A missing (NaN) flag
+    counts as unconverged.
     """
-    n = ds.sizes["step"]
-    if "converged" not in ds.variables:
-        return np.ones(n, dtype=bool)
-    conv = np.asarray(ds["converged"].values).reshape(-1)
-    if conv.dtype == bool:
-        return conv.copy()
-    return np.nan_to_num(conv.astype(float), nan=0.0) != 0
+    return _flag(ds, "converged")
 
 
 def usable_steps(ds: xr.Dataset) -> np.ndarray:
     """Boolean mask over ``step``: the furrow steps a fit of ``kappa`` may use.
 
     A step is usable if ``d`` and ``kappa`` are finite, ``kappa > 0``, the step is not flagged
-    unconverged (variable ``converged``, when present) and it is not a crease (``fold_length > 0``, when
-    present; a crease has no finite tip curvature).
+    unconverged (variable ``converged``, when present), its curvature is not flagged unresolved
+    (variable ``kappa_resolved`` of the furrow solver, when present: the tip-fit window held too
+    few mesh nodes, so ``kappa`` is only a lower bound) and it is not a crease (``fold_length > 0``,
+    when present; a crease has no finite tip curvature).
     """
     d = _step_values(ds, "d")
     kappa = _step_values(ds, "kappa")
     if d is None or kappa is None:
         raise ConfigError("branch dataset: variables 'd' and 'kappa' are required")
-    ok = np.isfinite(d) & np.isfinite(kappa) & (kappa > 0) & converged_steps(ds)
+    ok = np.isfinite(d) & np.isfinite(kappa) & (kappa > 0)
+    ok &= converged_steps(ds) & _flag(ds, "kappa_resolved")
     fold = _step_values(ds, "fold_length")
     if fold is not None:
         ok &= ~(np.nan_to_num(fold, nan=0.0) > 0)
@@ -185,10 +201,10 @@ def spread_in_log(values: np.ndarray, n: int) -> np.ndarray:
 
 def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *,
                   decades: float = KAPPA_DECADES) -> np.ndarray:
-    """Step indices of the profiles used for the similarity collapse, sorted by increasing ``kappa``.
+    """Step indices of the profiles of the similarity collapse, sorted by increasing ``kappa``.
 
-    Up to ``n_profiles`` usable steps (:func:`usable_steps`) that have a surface profile, spread evenly
-    in ``log kappa`` over the sharp end of the branch (:func:`sharp_end` with ``decades``).
+    Up to ``n_profiles`` usable steps (:func:`usable_steps`) that have a surface profile, spread
+    evenly in ``log kappa`` over the sharp end of the branch (:func:`sharp_end` with ``decades``).
     """
     if "surface_x" not in ds.variables or "surface_y" not in ds.variables:
         return np.zeros(0, dtype=int)
@@ -201,9 +217,9 @@ def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *,
     return sharp[spread_in_log(kappa[sharp], n_profiles)]
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # curvature divergence, paper eq. (1)
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def _nan_curvature(window: list[float], n_points: int) -> dict[str, Any]:
@@ -228,9 +244,9 @@ def curvature_fits(ds: xr.Dataset, *, window: tuple[float, float] | None = None,
         A branch (``d`` [m], ``kappa`` [1/m], attribute ``ell`` [m]; optional ``converged``,
         ``fold_length``).
     window : (float, float), optional
-        ``(d_min/ell, d_max/ell)``: fit the usable steps with ``d`` in this range. By default the sharp
-        end of the branch is fitted: the usable steps with ``kappa`` within ``kappa_decades`` of the
-        largest ``kappa`` (at least ``MIN_WINDOW_POINTS`` of the sharpest steps).
+        ``(d_min/ell, d_max/ell)``: fit the usable steps with ``d`` in this range. By default the
+        sharp end of the branch is fitted: the usable steps with ``kappa`` within ``kappa_decades``
+        of the largest ``kappa`` (at least ``MIN_WINDOW_POINTS`` of the sharpest steps).
     kappa_decades : float
         Width of the automatic window in decades of ``kappa``.
 
@@ -280,30 +296,31 @@ def curvature_fits(ds: xr.Dataset, *, window: tuple[float, float] | None = None,
 
 
 def _divergence_fit(d_ell: np.ndarray, kappa_ell: np.ndarray, exponent: float | None):
-    """:func:`crease.theory.fits.fit_curvature_divergence` in units of ell, or None if it cannot fit.
+    """:func:`crease.theory.fits.fit_curvature_divergence` in units of ell; None if it cannot fit.
 
-    With ``ell = 1`` passed to the fit, ``k`` is dimensionless for any ``n`` and ``d_c`` is in units of
-    ell. The theory fit needs ``n_parameters + 2`` points and rejects > 4 sigma outliers.
+    With ``ell = 1`` passed to the fit, ``k`` is dimensionless for any ``n`` and ``d_c`` is in units
+    of ell. The theory fit needs ``n_parameters + 2`` points and rejects > 4 sigma outliers.
     """
     try:
         return fit_curvature_divergence(d_ell, kappa_ell, 1.0, exponent=exponent)
     except ConfigError as exc:
-        log.warning("curvature fit (n %s): %s", "free" if exponent is None else f"= {exponent}", exc)
+        log.warning("curvature fit (n %s): %s",
+                    "free" if exponent is None else f"= {exponent}", exc)
         return None
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # similarity collapse, paper eqs. (3)-(4)
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def tip_profile(ds: xr.Dataset, step: int) -> tuple[np.ndarray, np.ndarray]:
     """The surface profile of one step measured from its tip, in units of ``ell``.
 
-    ``x`` is the distance from the axis (the tip lies on it) and ``y - y_tip`` the height above the tip
-    (positive away from it). The tip height is ``y_tip = -d`` (the contract of ``branch.nc``: ``d`` is
-    the deflection at the axis); if ``d`` is not finite, the first finite node (the one closest to the
-    axis) is used. Non-finite nodes are dropped.
+    ``x`` is the distance from the axis (the tip lies on it) and ``y - y_tip`` the height above the
+    tip (positive away from it). The tip height is ``y_tip = -d`` (the contract of ``branch.nc``:
+    ``d`` is the deflection at the axis); if ``d`` is not finite, the first finite node (the one
+    closest to the axis) is used. Non-finite nodes are dropped.
     """
     ell = branch_length_scale(ds)
     x = np.asarray(ds["surface_x"].isel(step=step).values, dtype=float)
@@ -328,10 +345,10 @@ def similarity_window(x: np.ndarray, y: np.ndarray, kappa: float, *, xi_max: flo
 
 
 def collapse_residual(x: np.ndarray, y: np.ndarray, kappa: float, a: float) -> float:
-    """Rms distance of one rescaled tip profile from the similarity solution, ``rms(eta - Phi(xi; a))``.
+    """Rms distance of a rescaled tip profile from the similarity solution, ``rms(eta - Phi)``.
 
-    ``x``, ``y`` are measured from the tip in units of ``ell`` and ``kappa`` in ``1/ell``; the result is
-    dimensionless (``eta = y kappa^(1/2)``).
+    ``x``, ``y`` are measured from the tip in units of ``ell`` and ``kappa`` in ``1/ell``; the
+    result is dimensionless (``eta = y kappa^(1/2)``).
     """
     xi, eta = rescale_profile(x, y, kappa)
     return float(np.sqrt(np.mean((np.asarray(eta) - similarity_function(xi, a)) ** 2)))
@@ -348,8 +365,8 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     """Fit one opening parameter ``a`` to the rescaled furrow profiles, paper eqs. (3)-(4).
 
     Each selected profile (:func:`profile_steps`) is measured from its tip (:func:`tip_profile`),
-    restricted to the cusp window (:func:`similarity_window`) and rescaled with its own tip curvature,
-    in units where ``ell = 1``::
+    restricted to the cusp window (:func:`similarity_window`) and rescaled with its own tip
+    curvature, in units where ``ell = 1``::
 
         xi = x kappa^(3/4),  eta = y kappa^(1/2),  eta = Phi(xi; a),
         xi^2 = 2 Phi (1 + Phi / (sqrt(2) a))^2.
@@ -361,7 +378,8 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     Parameters
     ----------
     ds : xarray.Dataset
-        A branch with ``surface_x``, ``surface_y`` [m] (dims ``step, node``), ``d``, ``kappa``, ``ell``.
+        A branch with ``surface_x``, ``surface_y`` [m] (dims ``step, node``), ``d``, ``kappa``,
+        ``ell``.
     n_profiles : int
         Number of profiles, spread evenly in ``log kappa`` over the sharp end of the branch.
     xi_max : float
@@ -374,15 +392,15 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     Returns
     -------
     dict
-        ``a``, ``a_err`` (in units where ``ell = 1``; the least-squares error with the tip curvatures
-        taken as exact), ``a_err_profiles`` (standard error of the mean of ``a_by_profile``: it also
-        carries the errors of the measured ``kappa``, which dominate in practice), ``residual`` (rms
-        of ``eta - Phi`` over all points), ``n_profiles``, ``residual_by_profile`` (rms of
-        ``eta - Phi(xi; a)`` of each profile, in the order of ``kappa_ell_by_profile``, increasing
-        ``kappa``), ``kappa_ell_by_profile``,
-        ``a_by_profile`` (``a`` fitted to each profile alone), ``steps`` (the step indices used),
-        ``n_points``, ``xi_max``, ``x_max``. NaNs if no profile has at least ``MIN_PROFILE_POINTS``
-        points in the window.
+        ``a``, ``a_err`` (in units where ``ell = 1``; the least-squares error with the tip
+        curvatures taken as exact), ``a_err_profiles`` (standard error of the mean of
+        ``a_by_profile``: it also carries the errors of the measured ``kappa``, which dominate in
+        practice), ``residual`` (rms of ``eta - Phi`` over all points), ``n_profiles``,
+        ``residual_by_profile`` (rms of ``eta - Phi(xi; a)`` of each profile, in the order of
+        ``kappa_ell_by_profile``, increasing ``kappa``), ``kappa_ell_by_profile``, ``a_by_profile``
+        (``a`` fitted to each profile alone), ``steps`` (the ``step`` labels used), ``n_points``,
+        ``xi_max``, ``x_max``. NaNs if no profile has at least ``MIN_PROFILE_POINTS`` points in the
+        window.
 
     Notes
     -----
@@ -390,8 +408,9 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     about the tip, which in similarity variables fades as ``kappa^(-1/2)``) show up in two ways: the
     least sharp profiles lie furthest from the common ``Phi`` (``residual_by_profile``), and the
     opening fitted to each profile alone drifts towards its asymptotic value as ``kappa`` grows
-    (``a_by_profile``). With one common ``a`` the residual of the sharpest profiles levels off at the
-    bias of ``a`` that the blunter profiles cause, so ``a_by_profile`` is the cleaner convergence test.
+    (``a_by_profile``). With one common ``a`` the residual of the sharpest profiles levels off at
+    the bias of ``a`` that the blunter profiles cause, so ``a_by_profile`` is the cleaner
+    convergence test.
     """
     ell = branch_length_scale(ds)
     profiles, kappas, steps = [], [], []
@@ -400,11 +419,12 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
         x, y = tip_profile(ds, int(step))
         x, y = similarity_window(x, y, kappa_ell, xi_max=xi_max, x_max=x_max)
         if x.size < MIN_PROFILE_POINTS:
-            log.info("similarity fit: step %d has only %d points in the window; left out", step, x.size)
+            log.info("similarity fit: step %d has only %d points in the window; left out",
+                     step, x.size)
             continue
         profiles.append((x, y))
         kappas.append(kappa_ell)
-        steps.append(int(step))
+        steps.append(step)
     out = _nan_similarity()
     out.update(xi_max=float(xi_max), x_max=float(x_max))
     if not profiles:
@@ -412,7 +432,7 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
         return out
     fit = fit_similarity_family(profiles, kappas, cost_units="rescaled")
     a = float(fit.a)
-    by_profile = [collapse_residual(x, y, kappa_ell, a) for (x, y), kappa_ell in zip(profiles, kappas)]
+    by_profile = [collapse_residual(x, y, k, a) for (x, y), k in zip(profiles, kappas)]
     a_by_profile = [float(fit_similarity_family([p], [k], a0=a, cost_units="rescaled").a)
                     for p, k in zip(profiles, kappas)]
     a_err_profiles = (float(np.std(a_by_profile, ddof=1) / math.sqrt(len(a_by_profile)))
@@ -420,15 +440,16 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     out.update(a=a, a_err=float(fit.a_err), a_err_profiles=a_err_profiles,
                residual=float(fit.residual), n_profiles=len(profiles),
                residual_by_profile=by_profile, kappa_ell_by_profile=kappas,
-               a_by_profile=a_by_profile, steps=steps, n_points=int(fit.n_points))
+               a_by_profile=a_by_profile, n_points=int(fit.n_points),
+               steps=[int(v) for v in np.asarray(ds["step"].values)[steps]])
     log.info("similarity fit on %d profiles (kappa ell %.3g-%.3g): a = %.4g +- %.2g, rms %.3g",
              len(profiles), kappas[0], kappas[-1], a, out["a_err"], out["residual"])
     return out
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # fold length, paper eq. (2)
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def fold_length_fit(ds: xr.Dataset) -> dict[str, Any] | None:
@@ -441,8 +462,8 @@ def fold_length_fit(ds: xr.Dataset) -> dict[str, Any] | None:
     -------
     dict or None
         ``c``, ``c_err``, ``d0``, ``d0_err`` (``d0`` in units of ``ell``), ``residual`` (rms of
-        ``L/ell``), ``n_points``, ``window`` (``[d_min/ell, d_max/ell]``); None if the dataset has no
-        ``fold_length`` or fewer than ``MIN_FIT_POINTS`` creased steps.
+        ``L/ell``), ``n_points``, ``window`` (``[d_min/ell, d_max/ell]``); None if the dataset has
+        no ``fold_length`` or fewer than ``MIN_FIT_POINTS`` creased steps.
     """
     fold = _step_values(ds, "fold_length")
     if fold is None:
@@ -467,8 +488,8 @@ def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     -------
     dict
         ``{"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}``, plus
-        ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS`` creased
-        steps.
+        ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS``
+        creased steps.
     """
     out: dict[str, Any] = {"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}
     fold = fold_length_fit(ds)

@@ -1,18 +1,19 @@
-"""The paper's figures, made from the saved files of a run directory only (``branch.nc``, ``summary.json``).
+"""The paper's figures, made only from the saved files of a run (``branch.nc``, ``summary.json``).
 
 - :func:`curvature_figure`: paper Fig. 2 -- (a) tip radius of curvature ``(kappa ell)^-1`` against
-  ``d/ell`` with the divergence law ``kappa ell = k ((d_c - d)/ell)^-n`` (inset: ``kappa ell`` against
-  ``(d_c - d)/ell`` on log-log axes with the fitted slope ``-n``); (b) when the branch creases, the fold
-  length ``L/ell`` against ``d/ell`` with ``L = c sqrt(ell (d - d0))``.
-- :func:`profiles_figure`: paper Fig. 3 -- raw free-surface profiles and the same profiles rescaled as
-  ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) on top of the similarity solution ``Phi(xi; a)``.
+  ``d/ell`` with the divergence law ``kappa ell = k ((d_c - d)/ell)^-n`` (inset: ``kappa ell``
+  against ``(d_c - d)/ell`` on log-log axes with the fitted slope ``-n``); (b) when the branch
+  creases, the fold length ``L/ell`` against ``d/ell`` with ``L = c sqrt(ell (d - d0))``.
+- :func:`profiles_figure`: paper Fig. 3 -- raw free-surface profiles and the same profiles rescaled
+  as ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) on top of the similarity solution
+  ``Phi(xi; a)``.
 - :func:`make_figures`: both, into ``<run>/figures/``.
 
 Figures are drawn on :class:`matplotlib.figure.Figure` objects with an explicit Agg canvas, never
-registered with ``pyplot``: nothing depends on (or changes) the global backend, and nothing stays open
-once a figure is saved. PNG at ``DPI`` = 150, written atomically; the pixel size is ``figsize * DPI``.
-Filled markers are steps where ``d`` grew (deflation), open markers steps where it shrank
-(re-inflation), as in the paper.
+registered with ``pyplot``: nothing depends on (or changes) the global backend, and nothing stays
+open once a figure is saved. PNG at ``DPI`` = 150, written atomically; the pixel size is
+``figsize * DPI``. Filled markers are steps where ``d`` grew (deflation), open markers steps where
+it shrank (re-inflation), as in the paper.
 """
 
 from __future__ import annotations
@@ -47,9 +48,9 @@ PROFILES_FIGSIZE = (9.6, 3.8)
 FIT_COLOR = "tab:red"
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # helpers: fits from JSON, the fitted curves, marker styles
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def _denull(obj: Any) -> Any:
@@ -72,7 +73,7 @@ def _num(fit: dict | None, key: str) -> float:
 
 
 def divergence_law(d_ell: np.ndarray, k: float, d_c: float, exponent: float) -> np.ndarray:
-    """Paper eq. (1) in units of ell: ``kappa ell = k ((d_c - d)/ell)^-n`` (NaN for ``d >= d_c``)."""
+    """Paper eq. (1) in units of ell: ``kappa ell = k ((d_c - d)/ell)^-n``, NaN for ``d >= d_c``."""
     gap = d_c - np.asarray(d_ell, dtype=float)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(gap > 0, k * np.abs(gap) ** -exponent, np.nan)
@@ -85,7 +86,7 @@ def fold_law(d_ell: np.ndarray, c: float, d0: float) -> np.ndarray:
 
 
 def _deflating(d: np.ndarray) -> np.ndarray:
-    """True where ``d`` did not decrease since the previous step (deflation; the first step counts)."""
+    """True where ``d`` did not decrease since the previous step (deflation; also the first)."""
     if d.size == 0:
         return np.zeros(0, dtype=bool)
     return np.concatenate([[True], np.diff(d) >= 0])
@@ -94,7 +95,8 @@ def _deflating(d: np.ndarray) -> np.ndarray:
 def _scatter_by_direction(ax, x: np.ndarray, y: np.ndarray, deflating: np.ndarray, *,
                           color: str = "k", label: str = "") -> None:
     """Filled markers where deflating, open where re-inflating (paper Fig. 2)."""
-    ax.plot(x[deflating], y[deflating], "o", ms=3.5, color=color, label=f"{label} deflation".strip())
+    ax.plot(x[deflating], y[deflating], "o", ms=3.5, color=color,
+            label=f"{label} deflation".strip())
     if np.any(~deflating):
         ax.plot(x[~deflating], y[~deflating], "o", ms=3.5, mfc="none", color=color,
                 label=f"{label} re-inflation".strip())
@@ -131,9 +133,9 @@ def _has_fold(ds: xr.Dataset) -> bool:
     return bool(np.any(np.nan_to_num(L, nan=0.0) > 0))
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # Fig. 2: tip curvature and fold length
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
@@ -173,7 +175,8 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     gg = np.geomspace(gap[pos].min(), gap[pos].max(), 50)
     n_err = _num(fit, "exponent_err")
     ins.loglog(gg, divergence_law(d_c - gg, k, d_c, n), "-", color=FIT_COLOR, gid="inset-fit",
-               label=rf"slope $-{n:.2f}\pm{n_err:.2f}$" if np.isfinite(n_err) else rf"slope $-{n:.2f}$")
+               label=(rf"slope $-{n:.2f}\pm{n_err:.2f}$" if np.isfinite(n_err)
+                      else rf"slope $-{n:.2f}$"))
     ins.set_xlabel(r"$(d_c-d)/\ell$", fontsize=7, labelpad=1)
     ins.set_ylabel(r"$\kappa\ell$", fontsize=7, labelpad=1)
     ins.tick_params(labelsize=6)
@@ -217,11 +220,11 @@ def build_curvature_figure(ds: xr.Dataset, fits: dict) -> Figure:
 def curvature_figure(ds: xr.Dataset, fits: dict, path: Path | str) -> Path:
     """Paper Fig. 2: tip radius of curvature and (if the branch creases) fold length against ``d``.
 
-    (a) ``(kappa ell)^-1`` against ``d/ell`` for the usable steps (markers), the fitted divergence law
-    ``kappa ell = k ((d_c - d)/ell)^-n`` (red, ``n`` free; blue dashed, ``n = 2``), the fit window
-    shaded; inset: ``kappa ell`` against ``(d_c - d)/ell`` on log-log axes with the fitted slope ``-n``.
-    (b) only if ``fold_length > 0`` somewhere: ``L/ell`` against ``d/ell`` with
-    ``L = c sqrt(ell (d - d0))``.
+    (a) ``(kappa ell)^-1`` against ``d/ell`` for the usable steps (markers), the fitted divergence
+    law ``kappa ell = k ((d_c - d)/ell)^-n`` (red, ``n`` free; blue dashed, ``n = 2``), the fit
+    window shaded; inset: ``kappa ell`` against ``(d_c - d)/ell`` on log-log axes with the fitted
+    slope ``-n``. (b) only if ``fold_length > 0`` somewhere: ``L/ell`` against ``d/ell`` with ``L =
+    c sqrt(ell (d - d0))``.
 
     Parameters
     ----------
@@ -240,9 +243,9 @@ def curvature_figure(ds: xr.Dataset, fits: dict, path: Path | str) -> Path:
     return _save(build_curvature_figure(ds, fits), Path(path))
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # Fig. 3: profiles and their similarity collapse
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def rescaled_profiles(ds: xr.Dataset, steps: np.ndarray, *, xi_max: float = analysis.XI_MAX,
@@ -270,7 +273,8 @@ def build_profiles_figure(ds: xr.Dataset, fits: dict, n_profiles: int = 8) -> Fi
     xi_max = analysis.XI_MAX if not np.isfinite(xi_max) else xi_max
     x_max = _num(sim, "x_max")
     x_max = analysis.X_MAX if not np.isfinite(x_max) else x_max
-    a, a_err = _num(sim, "a"), _num(sim, "a_err")
+    a, a_err = _num(sim, "a"), _num(sim, "a_err_profiles")  # the error that includes kappa's
+    a_err = a_err if np.isfinite(a_err) else _num(sim, "a_err")
     ell = analysis.branch_length_scale(ds)
     steps = analysis.profile_steps(ds, n_profiles)
 
@@ -278,7 +282,8 @@ def build_profiles_figure(ds: xr.Dataset, fits: dict, n_profiles: int = 8) -> Fi
     raw, col = fig.subplots(1, 2)
     if steps.size == 0:
         for ax in (raw, col):
-            ax.text(0.5, 0.5, "no furrow profiles", ha="center", va="center", transform=ax.transAxes)
+            ax.text(0.5, 0.5, "no furrow profiles", ha="center", va="center",
+                    transform=ax.transAxes)
         return fig
     kappas = np.asarray(ds["kappa"].values, dtype=float)[steps] * ell
     norm = LogNorm(vmin=kappas.min(), vmax=max(kappas.max(), kappas.min() * 1.001))
@@ -302,8 +307,11 @@ def build_profiles_figure(ds: xr.Dataset, fits: dict, n_profiles: int = 8) -> Fi
         col.plot(-xi, eta, "o", ms=3, mew=0, alpha=0.8, color=c)
     if np.isfinite(a):
         xi = np.linspace(-xi_max, xi_max, 401)
-        label = rf"$\Phi(\xi; a)$, $a = {a:.4g}$" + (rf"$\pm{a_err:.2g}$" if np.isfinite(a_err) else "")
-        col.plot(xi, similarity_function(xi, a), "-", color=FIT_COLOR, lw=0.8, gid="phi", label=label)
+        label = rf"$\Phi(\xi; a)$, $a = {a:.4g}$"
+        if np.isfinite(a_err):
+            label += rf"$\pm{a_err:.2g}$"
+        col.plot(xi, similarity_function(xi, a), "-", color=FIT_COLOR, lw=0.8, gid="phi",
+                 label=label)
         col.legend(loc="upper center", fontsize=7, frameon=False)
     col.set_xlim(-xi_max, xi_max)
     col.set_ylim(bottom=0)
@@ -319,11 +327,11 @@ def profiles_figure(ds: xr.Dataset, fits: dict, path: Path | str, n_profiles: in
     """Paper Fig. 3: free-surface profiles and their collapse onto the similarity solution.
 
     Left: ``n_profiles`` profiles from the sharp end of the branch (the steps of
-    :func:`crease.analysis.profile_steps`), ``y/ell`` against ``x/ell`` as saved, i.e. *not* shifted to
-    the tip (``y`` from the reference surface level; mirrored about the axis). Right: the same profiles
-    measured from the tip and rescaled, ``xi = x kappa^(3/4)``, ``eta = (y - y_tip) kappa^(1/2)`` in
-    units where ``ell = 1``, inside the fitted cusp window, with ``Phi(xi; a)`` (red) for the fitted
-    ``a``. Colour: ``kappa ell`` (log scale).
+    :func:`crease.analysis.profile_steps`), ``y/ell`` against ``x/ell`` as saved, i.e. *not* shifted
+    to the tip (``y`` from the reference surface level; mirrored about the axis). Right: the same
+    profiles measured from the tip and rescaled, ``xi = x kappa^(3/4)``, ``eta = (y - y_tip)
+    kappa^(1/2)`` in units where ``ell = 1``, inside the fitted cusp window, with ``Phi(xi; a)``
+    (red) for the fitted ``a``. Colour: ``kappa ell`` (log scale).
 
     Parameters
     ----------
@@ -344,9 +352,9 @@ def profiles_figure(ds: xr.Dataset, fits: dict, path: Path | str, n_profiles: in
     return _save(build_profiles_figure(ds, fits, n_profiles), Path(path))
 
 
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 # run directory
-# ----------------------------------------------------------------------------------------------------
+# --------------------------------------------------------------------------------------------------
 
 
 def load_fits(run: RunDirectory, ds: xr.Dataset) -> dict:
