@@ -41,3 +41,7 @@ for _module, _attr, _name in _SUBAPPS:
 
 def main() -> None:  # pragma: no cover
     app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    app()

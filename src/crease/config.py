@@ -105,8 +105,12 @@ class FurrowConfig:
              self.max_curvature)
         need(finite(self.final_volume) and 0 < self.final_volume < 1, "final-volume", "in (0, 1)",
              self.final_volume)
-        need(0 < self.min_step <= self.initial_step <= self.max_step < 1, "initial-step",
-             "0 < min_step <= initial_step <= max_step < 1", (self.min_step, self.initial_step, self.max_step))
+        need(finite(self.max_step) and 0 < self.max_step < 1, "max-step", "in (0, 1)", self.max_step)
+        need(0 < self.min_step <= self.max_step, "min-step", f"in (0, max-step = {self.max_step:g}]",
+             self.min_step)
+        need(finite(self.refine_width) and 0 < self.refine_width <= 0.5 * self.half_width / self.gap,
+             "refine-width", f"in (0, half-width/2 = {0.5 * self.half_width / self.gap:g}] (units of ell)",
+             self.refine_width)
         need(isinstance(self.max_steps, int) and self.max_steps > 0, "max-steps", "a positive integer",
              self.max_steps)
         need(self.order in (2, 3), "order", "2 or 3", self.order)

@@ -151,7 +151,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     model = InclusionModel(mesh=mesh, domain=domain, geometry=cfg.geometry,
                            surface_tension=cfg.surface_tension_nd, inclusion=cfg.inclusion, order=cfg.order)
     deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
-                          initial_step=cfg.initial_step, max_step=cfg.max_step, min_step=cfg.min_step,
+                          initial_step=min(cfg.initial_step, cfg.max_step), max_step=cfg.max_step, min_step=cfg.min_step,
                           max_steps=cfg.max_steps)
     ckpt = _Checkpoint(rd, cfg, model.space.ndof)
     resumed = ckpt.load()

@@ -27,6 +27,13 @@ from crease.materials import NeoHookean, mixed_energy_density
 InclusionModelName = Literal["liquid", "contracting"]
 
 
+def bulk_lagrangian_density(geometry: Geometry, material: NeoHookean, ux, uy, p):
+    """[W(I1) - p (J - 1)] times the whole-body measure weight, per unit reference area of the half-model."""
+    F = in_plane_gradient(ux, uy)
+    i1, j = invariants(F, out_of_plane_stretch(geometry, ux))
+    return mixed_energy_density(material, i1, j, p) * measure_weight(geometry)
+
+
 @dataclass
 class InclusionModel:
     """Spaces, Lagrangian and monitors for one mesh of the inclusion slab.
@@ -78,10 +85,7 @@ class InclusionModel:
         return in_plane_gradient(ux, uy)
 
     def _bulk_density(self, trial):
-        ux, uy, p = trial[0], trial[1], trial[2]
-        F = self._F(ux, uy)
-        i1, j = invariants(F, out_of_plane_stretch(self.geometry, ux))
-        return mixed_energy_density(self.material, i1, j, p) * measure_weight(self.geometry)
+        return bulk_lagrangian_density(self.geometry, self.material, trial[0], trial[1], trial[2])
 
     def _deformed_line_element(self, ux, uy):
         """|F t| on a boundary (deformed length per reference length)."""
@@ -133,7 +137,13 @@ class InclusionModel:
 
     @property
     def reference_volume(self) -> float:
-        return self.domain.inclusion_volume(self.axisymmetric)
+        """V0 of the discrete (curved) mesh, so that the undeformed state is exactly at rest; it differs
+        from ``domain.inclusion_volume`` by the geometry error of the curved wall (~1e-7)."""
+        if not hasattr(self, "_v0"):
+            zero = ngs.GridFunction(ngs.H1(self.mesh, order=1))
+            self._v0 = ngs.Integrate(self._volume_density(zero, zero), self.mesh,
+                                     definedon=self.mesh.Boundaries("inclusion"))
+        return self._v0
 
     @property
     def _wall_length(self) -> float:
@@ -163,15 +173,13 @@ class InclusionModel:
         return ngs.Integrate(self._volume_density(ux, uy), self.mesh, definedon=self.mesh.Boundaries("inclusion"))
 
     def energy(self) -> float:
-        """Total elastic + surface energy (units mu ell^2 per depth, or mu ell^3)."""
-        ux, uy = self.state.components[0], self.state.components[1]
-        F = self._F(ux, uy)
-        i1, _ = invariants(F, out_of_plane_stretch(self.geometry, ux))
-        e = ngs.Integrate(self.material.energy_density(i1) * measure_weight(self.geometry), self.mesh)
-        if self.surface_tension:
-            e += ngs.Integrate(self._surface_density(self.state.components), self.mesh,
-                               definedon=self.mesh.Boundaries("top"))
-        return e
+        """Total elastic + surface energy (units mu ell^2 per depth, or mu ell^3).
+
+        Evaluated as the Lagrangian with the assembler's own quadrature: at an equilibrium the
+        multiplier terms vanish (int p (J - 1) = 0 for p in the pressure space, V = V_target), so it
+        equals int W + gamma * area, and dE/dV = P holds to round-off.
+        """
+        return float(self.lagrangian.Energy(self.state.vec))
 
     def cauchy_stress(self):
         ux, uy = self.state.components[0], self.state.components[1]
@@ -201,7 +209,7 @@ class InclusionModel:
     def set_wall_contraction(self, s: float) -> None:
         """Contracting model: impose u = (s - 1)(X - X_c) on the cavity wall."""
         c = self.domain.center_height
-        ux, uy = self.state.components[0], self.state.components[1]
-        bnd = self.mesh.Boundaries("inclusion")
-        ux.Set((s - 1) * ngs.x, definedon=bnd)
-        uy.Set((s - 1) * (ngs.y - c), definedon=bnd)
+        from crease.solver import set_boundary_values
+
+        set_boundary_values(self.state.components[0], (s - 1) * ngs.x, "inclusion")
+        set_boundary_values(self.state.components[1], (s - 1) * (ngs.y - c), "inclusion")

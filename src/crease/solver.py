@@ -138,3 +138,24 @@ class NewtonSolver:
         check.data = self.form.mat * self._du - self._res
         rn = _free_norm(self._res, self._free)
         return _free_norm(check, self._free) <= 1e-8 * max(rn, 1e-300)
+
+
+def set_boundary_values(component: ngs.GridFunction, cf, boundaries: str) -> None:
+    """Set the Dirichlet values of one component on ``boundaries`` and nothing else.
+
+    ``GridFunction.Set(..., definedon=...)`` on a boundary also overwrites the interior coefficients of
+    the elements it touches, which would destroy the current state (and the Newton predictor).
+    """
+    import numpy as np
+
+    space = component.space
+    tmp = ngs.GridFunction(space)
+    mesh = space.mesh
+    tmp.Set(cf, definedon=mesh.Boundaries(boundaries))
+    mask = np.zeros(space.ndof, dtype=bool)
+    for el in space.Elements(ngs.BND):
+        if el.mat in boundaries.split("|"):
+            mask[list(el.dofs)] = True
+    free = np.array(list(space.FreeDofs()), dtype=bool)
+    mask &= ~free
+    component.vec.FV().NumPy()[mask] = tmp.vec.FV().NumPy()[mask]

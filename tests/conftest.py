@@ -1,0 +1,20 @@
+import os
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "agg")
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20170613)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _ngsolve_threads():
+    try:
+        import ngsolve as ngs
+    except ImportError:  # pragma: no cover
+        return
+    ngs.SetNumThreads(2)
