@@ -1,0 +1,229 @@
+"""``crease theory ...``: the cusp exponents and the similarity function from the command line.
+
+Thin: options are checked here (one-line errors naming the option and its range, exit code 2), the
+work is done by :mod:`crease.theory`. Outputs follow the run-directory contract: ``summary.json``
+(written atomically) and ``figures/*.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import typer
+
+app = typer.Typer(help="Theory: cusp exponents (linearised analysis near C) and the similarity function.",
+                  no_args_is_help=True)
+
+_FIGURE_STRETCHES = (0.6, 1.0, 1.5, 2.0)
+
+
+def _fail(message: str) -> None:
+    """Print a one-line error to stderr and exit with status 2 (usage error)."""
+    typer.echo(f"Error: {message}", err=True)
+    raise typer.Exit(2)
+
+
+def _write_json_atomic(path: Path, payload: dict) -> None:
+    """Write ``payload`` to ``path`` through a temporary file in the same directory and os.replace."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(payload, fh, indent=2, sort_keys=True)
+            fh.write("\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _versions() -> dict:
+    import matplotlib
+    import scipy
+
+    try:
+        from crease import __version__ as crease_version
+    except ImportError:  # pragma: no cover
+        crease_version = "unknown"
+    return {"crease": crease_version, "numpy": np.__version__, "scipy": scipy.__version__,
+            "matplotlib": matplotlib.__version__, "python": sys.version.split()[0]}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+@app.command("exponents")
+def exponents_command(
+    stretch: float = typer.Option(..., "--stretch", help="Stretch lambda near C (see --convention); > 0."),
+    alpha_max: float = typer.Option(4.0, "--alpha-max", help="Search zeros of D in (0, alpha-max]; > 0."),
+    out: Path = typer.Option(..., "--out", help="Output directory (summary.json, figures/)."),
+    convention: str = typer.Option(
+        "paper", "--convention",
+        help="'paper': lambda as in the paper's g (stretch 1/lambda along the cusp line); "
+             "'map': lambda is the stretch along the cusp line (x = lambda X)."),
+) -> None:
+    """Zeros of the cusp determinant D(alpha, lambda), the exponent selected by pressure regularity,
+    and a figure of D(alpha) for a few stretches."""
+    from crease.errors import ConfigError
+    from crease.theory import exponents as ex
+
+    if not np.isfinite(stretch) or stretch <= 0.0:
+        _fail(f"--stretch must be a number > 0 (got {stretch})")
+    if not np.isfinite(alpha_max) or alpha_max <= 0.0:
+        _fail(f"--alpha-max must be a number > 0 (got {alpha_max})")
+    if convention not in ("paper", "map"):
+        _fail(f"--convention must be 'paper' or 'map' (got {convention!r})")
+    lam = ex.paper_stretch(stretch, convention)  # type: ignore[arg-type]
+    lam_biot = ex.biot_stretch("paper")
+    if abs(lam / lam_biot - 1.0) < 1e-9:
+        _fail(f"--stretch is the Biot stretch ({ex.biot_stretch(convention):.10g} in the "  # type: ignore[arg-type]
+              f"'{convention}' convention), where D vanishes for every alpha; choose another value")
+
+    t0 = time.perf_counter()
+    try:
+        zeros = ex.cusp_exponents(lam, alpha_max=alpha_max)
+        dominant = ex.dominant_regular_exponent(lam)
+    except ConfigError as exc:
+        _fail(str(exc))
+    modes = [ex.cusp_mode(a, lam).to_dict() for a in zeros]
+    identity = [abs(ex.i1_identity_residual(a, lam)) for a in np.linspace(0.13, alpha_max, 17)]
+    elapsed = time.perf_counter() - t0
+
+    out.mkdir(parents=True, exist_ok=True)
+    fig_dir = out / "figures"
+    fig_dir.mkdir(exist_ok=True)
+    figure = fig_dir / "determinant.png"
+    _plot_determinant(figure, lam, alpha_max)
+
+    summary = {
+        "kind": "theory-exponents",
+        "stretch": float(stretch),
+        "convention": convention,
+        "stretch_paper": lam,
+        "stretch_along_cusp_line": 1.0 / lam,
+        "biot_stretch": ex.biot_stretch(convention),  # type: ignore[arg-type]
+        "alpha_max": float(alpha_max),
+        "exponents": [float(a) for a in zeros],
+        "dominant_regular": dominant,
+        "trivial_exponents": [float(a) for a in ex.TRIVIAL_EXPONENTS if a <= alpha_max],
+        "signorini_exponents": [m["alpha"] for m in modes if m["signorini"]],
+        "modes": modes,
+        "i1_identity_max_residual": float(max(identity)),
+        "determinant": "D = det(M) / (alpha (alpha - 1)); rows: zero shear and zero normal traction "
+                       "(true normal) at theta = pi; columns: particular solution (A), f_1 (B)",
+        "figures": [str(figure.relative_to(out))],
+        "timing": {"total_s": elapsed},
+        "versions": _versions(),
+    }
+    _write_json_atomic(out / "summary.json", summary)
+    typer.echo(f"exponents in (0, {alpha_max:g}]: " + ", ".join(f"{a:.10g}" for a in zeros))
+    typer.echo(f"dominant regular exponent: {dominant:.10g}")
+
+
+def _plot_determinant(path: Path, lam: float, alpha_max: float) -> None:
+    from crease.theory import exponents as ex
+
+    plt = _pyplot()
+    alphas = np.linspace(1e-3, alpha_max, 400)
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    stretches = sorted({*_FIGURE_STRETCHES, lam})
+    for s in stretches:
+        values = np.array([ex.determinant(a, s) for a in alphas])
+        scale = np.max(np.abs(values)) or 1.0
+        ax.plot(alphas, values / scale, lw=2.0 if s == lam else 1.0,
+                label=rf"$\lambda = {s:.3g}$" + (" (asked)" if s == lam else ""))
+    for i in range(1, int(2 * alpha_max) + 1):
+        ax.axvline(i / 2, color="0.85", lw=0.6, zorder=0)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel(r"$\alpha$")
+    ax.set_ylabel(r"$D(\alpha,\lambda)/\max_\alpha|D|$")
+    ax.set_title("Cusp determinant (paper convention)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+@app.command("similarity")
+def similarity_command(
+    a: float = typer.Option(..., "--a", help="Opening parameter a of the cusp y = (a x)^(2/3); > 0."),
+    out: Path = typer.Option(Path("theory-similarity"), "--out", help="Output directory."),
+    eps: list[float] = typer.Option([0.25, 0.5, 1.0], "--eps",
+                                    help="Values of eps for the parametric curves (repeatable); >= 0."),
+) -> None:
+    """Draw the similarity function Phi(xi; a) with its limits and the parametric curves for several eps."""
+    from crease.theory import similarity as sim
+
+    if not np.isfinite(a) or a <= 0.0:
+        _fail(f"--a must be a number > 0 (got {a})")
+    if any((not np.isfinite(e)) or e < 0.0 for e in eps):
+        _fail(f"--eps values must be numbers >= 0 (got {list(eps)})")
+
+    plt = _pyplot()
+    out.mkdir(parents=True, exist_ok=True)
+    fig_dir = out / "figures"
+    fig_dir.mkdir(exist_ok=True)
+    figure = fig_dir / "similarity.png"
+
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(14.0, 4.0))
+    xi = np.linspace(-6.0, 6.0, 601)
+    phi = sim.similarity_function(xi, a)
+    ax1.plot(xi, phi, "r", lw=2, label=r"$\Phi(\xi; a)$")
+    ax1.plot(xi, sim.similarity_tip_limit(xi), "k:", label=r"$\xi^2/2$")
+    ax1.plot(xi, sim.similarity_far_limit(xi, a), "k--", label=r"$(a|\xi|)^{2/3}$")
+    ax1.set_ylim(0.0, 1.2 * phi.max())
+    ax1.set_xlabel(r"$\xi = x\kappa^{3/4}$")
+    ax1.set_ylabel(r"$\eta = y\kappa^{1/2}$")
+    ax1.set_title(f"similarity function, a = {a:g}")
+    ax1.legend(fontsize=8)
+    xi_log = np.geomspace(1e-3, 1e5, 400)
+    ax2.loglog(xi_log, sim.similarity_function(xi_log, a), "r", lw=2, label=r"$\Phi$")
+    ax2.loglog(xi_log, sim.similarity_tip_limit(xi_log), "k:", label=r"$\xi^2/2$")
+    ax2.loglog(xi_log, sim.similarity_far_limit(xi_log, a), "k--", label=r"$(a\xi)^{2/3}$")
+    ax2.set_ylim(1e-7, 10 * sim.similarity_function(xi_log[-1], a))
+    ax2.set_xlabel(r"$|\xi|$")
+    ax2.set_ylabel(r"$\Phi$")
+    ax2.set_title("tip parabola and far-field cusp")
+    ax2.legend(fontsize=8)
+    s = np.linspace(-3.0, 3.0, 601)
+    for e in sorted({0.0, *eps}):
+        x, y = sim.cusp_curve(s, e, a)
+        ax3.plot(x, y, "k--" if e == 0.0 else "-", lw=1.0, label=rf"$\epsilon = {e:g}$"
+                 + (" (cusp)" if e == 0.0 else rf", $\kappa = {e**-2:.3g}$"))
+    ax3.set_xlabel("x")
+    ax3.set_ylabel("y")
+    ax3.set_title(r"$x = \epsilon s + s^3/(2^{3/2}a),\ y = s^2/2$")
+    ax3.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(figure, dpi=120)
+    plt.close(fig)
+
+    check_xi = np.geomspace(1e-6, 1e6, 61)
+    summary = {
+        "kind": "theory-similarity",
+        "a": float(a),
+        "eps": [float(e) for e in eps],
+        "kappa": [float(e**-2) if e > 0 else float("inf") for e in eps],
+        "max_relative_residual": float(np.max(np.abs(sim.similarity_residual(
+            check_xi, sim.similarity_function(check_xi, a), a)))),
+        "figures": [str(figure.relative_to(out))],
+        "versions": _versions(),
+    }
+    summary["kappa"] = [k if np.isfinite(k) else None for k in summary["kappa"]]
+    _write_json_atomic(out / "summary.json", summary)
+    typer.echo(f"wrote {figure}")
