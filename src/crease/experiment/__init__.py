@@ -1,0 +1,32 @@
+"""Experiments into the same analysis as simulations: shadowgraph profiles and tracked particles.
+
+- :mod:`crease.experiment.images`: image sequences (TIFF stacks, folders of PNG/TIFF; 8/16 bit).
+- :mod:`crease.experiment.shadowgraph`: per frame the gel-air edge (sub-pixel contour), the tip, the
+  deflection ``d`` and the tip curvature ``kappa`` (cusp-curve fit with blur correction).
+- :mod:`crease.experiment.particles`: particle location and linking (trackpy), displacement field, fold
+  length ``L``.
+- :mod:`crease.experiment.sequence`: an analysed sequence -> a run directory (``branch.nc``,
+  ``summary.json`` with the fits of :mod:`crease.analysis`, figures), and overlays of several runs.
+- :mod:`crease.experiment.synthetic`: synthetic shadowgraphs and particle images with ground truth.
+
+Command line: ``crease analyze shadowgraph|particles`` and ``crease synth shadowgraph|particles``.
+User guide: ``docs/experiment.md``.
+"""
+
+from crease.experiment.images import ImageSequence, open_sequence
+from crease.experiment.particles import FoldMeasurement, ParticleOptions, measure_fold, track_particles
+from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge
+
+__all__ = [
+    "FoldMeasurement", "FrameResult", "ImageSequence", "ParticleOptions", "ShadowgraphOptions",
+    "analyse_frame", "analyse_particles", "analyse_shadowgraph", "find_edge", "measure_fold",
+    "open_sequence", "track_particles",
+]
+
+
+def __getattr__(name: str):
+    if name in ("analyse_shadowgraph", "analyse_particles", "overlay_figure"):
+        from crease.experiment import sequence
+
+        return getattr(sequence, name)
+    raise AttributeError(name)

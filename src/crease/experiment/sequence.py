@@ -1,0 +1,498 @@
+"""An analysed image sequence -> a run directory, in the same format as a simulation's.
+
+``branch.nc`` has one step per frame (``frame``, ``file`` say which), with ``d`` [m], ``kappa`` [1/m],
+``fold_length`` [m] and the profile ``surface_x``, ``surface_y`` [m] (see docs/run-directory.md), NaN
+for a rejected frame (``rejected`` = 1, ``reason`` says why). The fits in ``summary.json`` are those of
+:func:`crease.analysis.analyse_branch`, the figures those of :func:`crease.plots.make_figures`: an
+experiment is fitted and plotted exactly as a simulation, and :func:`overlay_figure` draws several runs
+(experiment and simulation) together.
+
+Order of writing: ``config.toml`` first, then ``branch.nc`` (and ``tracks.nc``, ``displacement.nc`` for
+particles), then ``summary.json`` (atomically, last but for the figures, which are remade from the saved
+files and so come after it). A failed run leaves no ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import xarray as xr
+
+from crease.errors import ConfigError, ImageError
+from crease.experiment import images
+from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
+from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge, \
+    is_flat
+from crease.io import RunDirectory, read_dataset, versions, write_dataset_atomic, write_json_atomic, \
+    write_toml_atomic
+
+log = logging.getLogger(__name__)
+
+DEFAULT_ELL_MM = 1.0
+REFERENCES = ("auto", "far-field", "first")
+GEOMETRIES = ("plane", "axisym")
+
+
+@dataclass
+class RunResult:
+    """What an analysis wrote: the run directory, its branch and its summary."""
+
+    run: RunDirectory
+    branch: xr.Dataset
+    summary: dict
+
+    @property
+    def rejected(self) -> list[dict]:
+        return self.summary["frames"]["rejected"]
+
+
+def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: str) -> tuple[float, float]:
+    scale = images.check_scale(scale_um)
+    images.check_direction(down)
+    if geometry not in GEOMETRIES:
+        raise ConfigError(f"--geometry: must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
+    if ell_mm is None:
+        ell = DEFAULT_ELL_MM * 1e-3
+    else:
+        try:
+            ell = float(ell_mm) * 1e-3
+        except (TypeError, ValueError):
+            raise ConfigError(f"--ell: expected a length in mm, got {ell_mm!r}") from None
+        if not (math.isfinite(ell) and ell > 0):
+            raise ConfigError(f"--ell: must be a positive length in mm, got {ell_mm}")
+    return scale, ell
+
+
+def _fits(ds: xr.Dataset) -> dict:
+    from crease.analysis import analyse_branch
+
+    try:
+        return analyse_branch(ds)
+    except Exception as exc:  # a fit that cannot run must not lose the measured branch
+        log.warning("fits failed: %s", exc)
+        return {"error": f"{type(exc).__name__}: {exc}"}
+
+
+def _figures(run: RunDirectory) -> list[str]:
+    try:
+        from crease.plots import make_figures
+
+        return [str(p.relative_to(run.path)) for p in make_figures(run.path)]
+    except Exception as exc:  # figures are remade from the files; never fail the run for them
+        log.warning("figures failed: %s", exc)
+        return []
+
+
+# ----------------------------------------------------------------------------------------------------
+# shadowgraph
+# ----------------------------------------------------------------------------------------------------
+
+
+def _frame_task(args) -> FrameResult:
+    ref, down, scale, ell, opts, reference_edge = args
+    where = ref.describe()
+    try:
+        img = images.orient(images.read_frame(ref), down)
+        return analyse_frame(img, scale=scale, ell=ell, index=ref.index, where=where, opts=opts,
+                             reference=reference_edge)
+    except ImageError as exc:
+        return FrameResult(index=ref.index, where=where, ok=False, reason=str(exc))
+
+
+def shadowgraph_branch(results: list[FrameResult], *, files: list[str], scale: float, ell: float,
+                       attrs: dict) -> xr.Dataset:
+    """The ``branch.nc`` dataset of an analysed shadowgraph sequence (one step per frame)."""
+    n = len(results)
+    n_node = max([r.profile_x.size for r in results if r.ok and r.profile_x is not None] or [1])
+    sx = np.full((n, n_node), np.nan)
+    sy = np.full((n, n_node), np.nan)
+    for i, r in enumerate(results):
+        if r.ok and r.profile_x is not None:
+            sx[i, :r.profile_x.size] = r.profile_x
+            sy[i, :r.profile_y.size] = r.profile_y
+
+    def col(name):
+        return np.array([getattr(r, name) if r.ok else np.nan for r in results], dtype=float)
+
+    px = {"units": "px"}
+    ds = xr.Dataset(
+        {
+            "d": ("step", col("d"), {"units": "m", "long_name": "deflection of the tip below the "
+                                     "reference level (positive inward)"}),
+            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (cusp-curve "
+                                             "fit with blur correction)"}),
+            "kappa_err": ("step", col("kappa_err"), {"units": "1/m", "long_name": "standard error"}),
+            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the tip fit "
+                                     "(lengths in ell)"}),
+            "fold_length": ("step", np.full(n, np.nan), {"units": "m", "long_name": "fold length "
+                                                         "(not seen in a shadowgraph: NaN)"}),
+            "surface_x": (("step", "node"), sx, {"units": "m", "long_name": "distance from the axis"}),
+            "surface_y": (("step", "node"), sy, {"units": "m", "long_name": "height above the "
+                                                 "reference level"}),
+            "frame": ("step", np.array([r.index for r in results], dtype=np.int64), {"units": "1"}),
+            "file": ("step", np.array(files, dtype=object)),
+            "rejected": ("step", np.array([0 if r.ok else 1 for r in results], dtype=np.int8),
+                         {"units": "1"}),
+            "reason": ("step", np.array([r.reason for r in results], dtype=object)),
+            "tip_col": ("step", col("tip_col"), px),
+            "tip_row": ("step", col("tip_row"), px),
+            "reference_row": ("step", col("ref_row"), px),
+            "edge_width": ("step", col("edge_width_px"), {"units": "px", "long_name": "sigma of the "
+                                                          "edge blur (optics + pixel + smoothing)"}),
+            "fit_residual": ("step", col("fit_residual_px"), px),
+            "fit_window": ("step", col("window_px"), px),
+        },
+        coords={"step": np.arange(n)},
+        attrs={"kind": "shadowgraph", "ell": ell, "scale": scale, **attrs},
+    )
+    return ds
+
+
+def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, down: str = "down",
+                        reference: str = "auto", reference_frame: int = 0,
+                        ell_mm: float | None = None, geometry: str = "plane",
+                        opts: ShadowgraphOptions | None = None, strict: bool = False, workers: int = 1,
+                        progress: Callable[[int], None] | None = None, figures: bool = True,
+                        frames: slice | None = None) -> RunResult:
+    """Analyse a shadowgraph sequence into the run directory ``out``.
+
+    Parameters
+    ----------
+    path : path
+        A TIFF stack, one image, or a folder of PNG/TIFF images (file-name order).
+    scale_um : float
+        Micrometre per pixel (> 0).
+    down : str
+        Image direction pointing into the gel (``down``, ``up``, ``left``, ``right``).
+    reference : str
+        ``"far-field"`` (the flat edge at the frame's sides, each frame), ``"first"`` (the edge of
+        frame ``reference_frame``, before deformation), or ``"auto"`` (``first`` if that frame's edge is
+        flat to 1.5 px, else ``far-field``).
+    ell_mm : float, optional
+        The length unit of the fits (the inclusion gap) in mm; default 1 mm (recorded as assumed).
+    geometry : str
+        ``plane`` or ``axisym`` (recorded only).
+    strict : bool
+        Stop at the first bad frame (ImageError) instead of rejecting it.
+    workers : int
+        Processes analysing frames in parallel.
+    progress : callable, optional
+        Called with the frame index after each frame.
+
+    Raises
+    ------
+    ConfigError, ImageError
+        Bad parameters; an unreadable sequence; with ``strict``, any bad frame; without, a sequence
+        whose every frame is rejected, or an unusable reference frame.
+    """
+    t0 = time.perf_counter()
+    opts = opts or ShadowgraphOptions()
+    scale, ell = _check_common(scale_um, down, ell_mm, geometry)
+    if reference not in REFERENCES:
+        raise ConfigError(f"--reference: must be one of {', '.join(REFERENCES)}, got {reference!r}")
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ConfigError(f"--workers: must be an integer >= 1, got {workers!r}")
+    seq = images.open_sequence(path)
+    refs = seq.refs if frames is None else seq.refs[frames]
+    if not refs:
+        raise ImageError(f"{seq.source}: no frames selected")
+    ref_edge = None
+    reference_used = reference
+    if reference in ("first", "auto"):
+        if not 0 <= reference_frame < len(seq):
+            raise ConfigError(f"--reference-frame: {reference_frame} is outside 0-{len(seq) - 1}")
+        rref = seq.ref(reference_frame)
+        try:
+            rimg = images.orient(images.read_frame(rref), down)
+            ref_edge = find_edge(rimg, opts, rref.describe())
+        except ImageError as exc:
+            if reference == "first":
+                raise ImageError(f"reference frame unusable: {exc}") from None
+            ref_edge = None
+        if reference == "auto":
+            flat = ref_edge is not None and is_flat(ref_edge, rimg.shape[1], opts.far_field_fraction)
+            reference_used = "first" if flat else "far-field"
+            if not flat:
+                ref_edge = None
+    run = RunDirectory.prepare(out, resume=False)
+    config = {
+        "kind": "shadowgraph",
+        "input": {"path": str(Path(path).resolve()), "n_frames": len(refs), "scale_um_per_px": scale * 1e6,
+                  "down": down},
+        "analysis": {"reference": reference, "reference_used": reference_used,
+                     "reference_frame": reference_frame, "strict": strict,
+                     "workers": workers, **{k: v for k, v in asdict(opts).items()}},
+        "physics": {"ell_mm": ell * 1e3, "ell_assumed": ell_mm is None, "geometry": geometry},
+    }
+    write_toml_atomic(run.config, config)
+
+    tasks = [(r, down, scale, ell, opts, ref_edge) for r in refs]
+    results: list[FrameResult] = []
+    t_an = time.perf_counter()
+    if workers > 1 and len(tasks) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for res in ex.map(_frame_task, tasks, chunksize=max(1, len(tasks) // (8 * workers))):
+                if strict and not res.ok:
+                    ex.shutdown(cancel_futures=True)
+                    raise ImageError(res.reason)
+                results.append(res)
+                if progress is not None:
+                    progress(res.index)
+    else:
+        for task in tasks:
+            res = _frame_task(task)
+            if strict and not res.ok:
+                raise ImageError(res.reason)
+            results.append(res)
+            if progress is not None:
+                progress(res.index)
+    t_frames = time.perf_counter() - t_an
+    rejected = [r.record() for r in results if not r.ok]
+    n_ok = len(results) - len(rejected)
+    if n_ok == 0:
+        first = rejected[0]["reason"] if rejected else "no frames"
+        raise ImageError(f"{seq.source}: every frame was rejected (first: {first})")
+    ds = shadowgraph_branch(results, files=[str(r.file) for r in refs], scale=scale, ell=ell, attrs={
+        "geometry": geometry, "source": str(Path(path).resolve()), "down": down, "reference": reference_used,
+        "ell_assumed": int(ell_mm is None)})
+    write_dataset_atomic(run.branch, ds)
+    fits = _fits(ds)
+    ok = [r for r in results if r.ok]
+    summary = {
+        "kind": "shadowgraph",
+        "stop_reason": "completed",
+        "fits": fits,
+        "frames": {"total": len(results), "analysed": n_ok, "rejected": rejected},
+        "measurement": {
+            "scale_m_per_px": scale, "ell_m": ell, "ell_assumed": ell_mm is None,
+            "edge_width_px_median": float(np.nanmedian([r.edge_width_px for r in ok])),
+            "fit_residual_px_median": float(np.nanmedian([r.fit_residual_px for r in ok]))
+            if any(r.ok and math.isfinite(r.fit_residual_px) for r in ok) else None,
+            "kappa_method": "cusp-curve fit (paper eq. 3) near the tip, orthogonal distance, first-order "
+                            "blur correction (docs/experiment.md)",
+            "reference": reference_used,
+        },
+        "mesh": None,
+        "images": {"source": str(Path(path).resolve())},
+        "timing": {"frames_s": t_frames, "total_s": time.perf_counter() - t0,
+                   "frames_per_s": len(results) / max(t_frames, 1e-9), "workers": workers},
+        "versions": versions(),
+    }
+    write_json_atomic(run.summary, summary)
+    if figures:
+        summary["figures"] = _figures(run)
+    return RunResult(run=run, branch=ds, summary=summary)
+
+
+# ----------------------------------------------------------------------------------------------------
+# particles
+# ----------------------------------------------------------------------------------------------------
+
+
+def analyse_particles(path: Path | str, *, scale_um: float, out: Path | str, down: str = "down",
+                      ell_mm: float | None = None, geometry: str = "plane",
+                      opts: ParticleOptions | None = None, shadowgraph_run: Path | str | None = None,
+                      strict: bool = False, progress: Callable[[int], None] | None = None,
+                      figures: bool = True, grid_step_px: float | None = None) -> RunResult:
+    """Track the particles of a fluorescence sequence and write a run directory.
+
+    ``branch.nc`` holds per frame ``fold_length`` [m] (0 where there is no fold, NaN where it could not
+    be measured), ``d`` (the depth of C, the end of the contact, below the reference surface; NaN
+    without a fold), ``fold_tip_depth`` (of T), and ``kappa`` NaN — unless ``shadowgraph_run`` names an
+    analysed shadowgraph of the same frames, whose ``d``, ``kappa`` and profiles are then taken
+    (so that ``L`` is fitted against the shadowgraph's ``d``). ``tracks.nc`` has every trajectory,
+    ``displacement.nc`` the displacement field on a grid of the reference frame.
+    """
+    t0 = time.perf_counter()
+    opts = opts or ParticleOptions()
+    scale, ell = _check_common(scale_um, down, ell_mm, geometry)
+    seq = images.open_sequence(path)
+    shadow = None
+    if shadowgraph_run is not None:
+        srd = RunDirectory(Path(shadowgraph_run))
+        if not srd.is_complete():
+            raise ConfigError(f"--shadowgraph: '{srd.path}' is not a finished run directory")
+        shadow = read_dataset(srd.branch)
+        if shadow.sizes["step"] != len(seq):
+            raise ConfigError(f"--shadowgraph: '{srd.path}' has {shadow.sizes['step']} frames, the particle "
+                              f"sequence {len(seq)}")
+    run = RunDirectory.prepare(out, resume=False)
+    config = {
+        "kind": "particles",
+        "input": {"path": str(Path(path).resolve()), "n_frames": len(seq), "scale_um_per_px": scale * 1e6,
+                  "down": down, "shadowgraph_run": str(shadowgraph_run) if shadowgraph_run else None},
+        "analysis": {"strict": strict, **asdict(opts)},
+        "physics": {"ell_mm": ell * 1e3, "ell_assumed": ell_mm is None, "geometry": geometry},
+    }
+    write_toml_atomic(run.config, config)
+    t_an = time.perf_counter()
+    res = track_particles(seq, down=down, opts=opts, strict=strict, progress=progress)
+    t_frames = time.perf_counter() - t_an
+    n = len(seq)
+    folded = [m for m in res.folds if m is not None and m.folded]
+    # the physical frame: axis and reference surface from the folds (else the frame's middle / top)
+    if folded:
+        x_axis = float(np.median([m.origin[0] for m in folded]))
+        y_surf = float(np.median([m.origin[1] for m in folded]))
+    else:
+        ref = res.tracks[res.tracks["frame"] == opts.reference_frame]
+        x_axis = opts.axis_col if opts.axis_col is not None else 0.5 * (res.shape[1] - 1)
+        y_surf = -float(np.percentile(ref["y"], 0.5)) if len(ref) else 0.0
+    L = np.full(n, np.nan)
+    dC = np.full(n, np.nan)
+    dT = np.full(n, np.nan)
+    reason = np.array([""] * n, dtype=object)
+    rejected = list(res.rejected)
+    bad = {r["frame"] for r in rejected}
+    for i, m in enumerate(res.folds):
+        if m is None:
+            reason[i] = next(r["reason"] for r in rejected if r["frame"] == i)
+            continue
+        reason[i] = m.reason
+        if m.ok:
+            L[i] = m.L_px * scale
+            if m.folded:
+                dC[i] = (y_surf - m.y_C) * scale
+                dT[i] = (y_surf - m.tip[1]) * scale
+    attrs = {"kind": "particles", "geometry": geometry, "ell": ell, "scale": scale,
+             "source": str(Path(path).resolve()), "down": down, "ell_assumed": int(ell_mm is None),
+             "axis_col": x_axis, "surface_row": -y_surf}
+    data = {
+        "fold_length": ("step", L, {"units": "m", "long_name": "fold length T-C from the particles"}),
+        "fold_tip_depth": ("step", dT, {"units": "m", "long_name": "depth of the fold tip T below "
+                                        "the reference surface"}),
+        "frame": ("step", np.arange(n, dtype=np.int64), {"units": "1"}),
+        "file": ("step", np.array(seq.files, dtype=object)),
+        "rejected": ("step", np.array([1 if i in bad else 0 for i in range(n)], dtype=np.int8)),
+        "reason": ("step", reason),
+        "tracked": ("step", np.array([int(np.count_nonzero(res.tracks["frame"] == i)) for i in range(n)]),
+                    {"units": "1"}),
+    }
+    if shadow is not None:
+        for name in ("d", "kappa", "surface_x", "surface_y"):
+            if name in shadow:
+                data[name] = (shadow[name].dims, shadow[name].values, dict(shadow[name].attrs))
+        data["d_particles"] = ("step", dC, {"units": "m", "long_name": "depth of C from the particles"})
+        attrs["shadowgraph_run"] = str(Path(shadowgraph_run).resolve())
+    else:
+        data["d"] = ("step", dC, {"units": "m", "long_name": "depth of C (end of the contact) below the "
+                                  "reference surface, from the particles"})
+        data["kappa"] = ("step", np.full(n, np.nan), {"units": "1/m", "long_name": "not measured"})
+    ds = xr.Dataset(data, coords={"step": np.arange(n)}, attrs=attrs)
+    write_dataset_atomic(run.branch, ds)
+
+    # tracks and displacement field, in metres about (axis, reference surface), y up
+    tr = res.tracks
+    ids = np.unique(tr["particle"].to_numpy())
+    index = {p: k for k, p in enumerate(ids)}
+    xs = np.full((len(ids), n), np.nan)
+    ys = np.full((len(ids), n), np.nan)
+    k = np.array([index[p] for p in tr["particle"].to_numpy()])
+    xs[k, tr["frame"].to_numpy()] = (tr["x"].to_numpy() - x_axis) * scale
+    ys[k, tr["frame"].to_numpy()] = (-tr["y"].to_numpy() - y_surf) * scale
+    tracks = xr.Dataset({"x": (("particle", "step"), xs, {"units": "m"}),
+                         "y": (("particle", "step"), ys, {"units": "m"})},
+                        coords={"particle": ids.astype(np.int64), "step": np.arange(n)},
+                        attrs={"description": "particle positions, x from the axis, y up from the "
+                               "reference surface level", "reference_frame": opts.reference_frame})
+    write_dataset_atomic(run.path / "tracks.nc", tracks)
+    step = grid_step_px or max(2.0 * res.spacing_px, 4.0) if math.isfinite(res.spacing_px) else 8.0
+    gc = np.arange(0, res.shape[1], step)
+    gr = np.arange(0, res.shape[0], step)
+    ux = np.full((n, gr.size, gc.size), np.nan, dtype=np.float32)
+    uy = np.full((n, gr.size, gc.size), np.nan, dtype=np.float32)
+    for i in range(n):
+        if i in bad:
+            continue
+        _, P, p = pairs(tr, i, opts.reference_frame)
+        u_c, u_r = displacement_grid(P, p, gc, gr)
+        ux[i], uy[i] = u_c * scale, -u_r * scale
+    disp = xr.Dataset({"ux": (("step", "Y", "X"), ux, {"units": "m"}),
+                       "uy": (("step", "Y", "X"), uy, {"units": "m", "long_name": "up positive"})},
+                      coords={"X": (gc - x_axis) * scale, "Y": (-gr - y_surf) * scale,
+                              "step": np.arange(n)},
+                      attrs={"description": "Lagrangian displacement on a grid of the reference frame"})
+    write_dataset_atomic(run.path / "displacement.nc", disp)
+    fits = _fits(ds)
+    measured = [m for m in res.folds if m is not None and m.ok]
+    summary = {
+        "kind": "particles",
+        "stop_reason": "completed",
+        "fits": fits,
+        "frames": {"total": n, "analysed": n - len(rejected), "rejected": rejected,
+                   "folded": len(folded),
+                   "unmeasured": [{"frame": i, "reason": m.reason} for i, m in enumerate(res.folds)
+                                  if m is not None and not m.ok]},
+        "measurement": {"scale_m_per_px": scale, "ell_m": ell, "ell_assumed": ell_mm is None,
+                        "spacing_px": res.spacing_px, "minmass": res.minmass,
+                        "trajectories": int(len(ids)),
+                        "fold_rms_px_median": float(np.median([m.fold_rms_px for m in folded]))
+                        if folded else None,
+                        "method": "fold solution (SP) near T + 3/2 cusp opening above C, fitted to the "
+                                  "tracked particles (docs/experiment.md)",
+                        "n_measured": len(measured)},
+        "mesh": None,
+        "timing": {"frames_s": t_frames, "total_s": time.perf_counter() - t0,
+                   "frames_per_s": n / max(t_frames, 1e-9)},
+        "versions": versions(),
+    }
+    write_json_atomic(run.summary, summary)
+    if figures:
+        summary["figures"] = _figures(run)
+    return RunResult(run=run, branch=ds, summary=summary)
+
+
+# ----------------------------------------------------------------------------------------------------
+# overlay of several runs
+# ----------------------------------------------------------------------------------------------------
+
+
+def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[str] | None = None) -> Path:
+    """Experiment and simulation together: ``(kappa ell)^-1`` against ``d/ell`` and the rescaled
+    profiles ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) of every run, from the saved files."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from crease import analysis
+    from crease.io import _atomic_write
+    from crease.theory.similarity import rescale_profile, similarity_function
+
+    fig = Figure(figsize=(9.6, 3.8))
+    FigureCanvasAgg(fig)
+    ax1, ax2 = fig.subplots(1, 2)
+    a_values = []
+    for k, rd in enumerate(run_dirs):
+        ds = read_dataset(RunDirectory(Path(rd)).branch)
+        label = labels[k] if labels else f"{ds.attrs.get('kind', 'run')}: {Path(rd).name}"
+        ell = analysis.branch_length_scale(ds)
+        ok = analysis.usable_steps(ds)
+        d = ds["d"].values / ell
+        kap = ds["kappa"].values * ell
+        line, = ax1.plot(d[ok], 1 / kap[ok], "o", ms=3, label=label)
+        for step in analysis.profile_steps(ds, 6):
+            x, y = analysis.tip_profile(ds, int(step))
+            x, y = analysis.similarity_window(x, y, kap[step])
+            xi, eta = rescale_profile(x, y, kap[step])
+            ax2.plot(xi, eta, ".", ms=1.5, color=line.get_color())
+        if "a" in ds:
+            a_values.append(np.nanmedian(ds["a"].values))
+    xi = np.linspace(0, analysis.XI_MAX, 200)
+    for a in [v for v in a_values if np.isfinite(v)][:1]:
+        ax2.plot(xi, similarity_function(xi, a), "r-", lw=1, label=f"Phi, a = {a:.3g}")
+    ax1.set_xlabel("d / ell")
+    ax1.set_ylabel("(kappa ell)^-1")
+    ax1.legend(fontsize=7)
+    ax2.set_xlabel("x kappa^(3/4)")
+    ax2.set_ylabel("(y - y_tip) kappa^(1/2)")
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    p = Path(path)
+    _atomic_write(p, lambda tmp: fig.savefig(tmp, format="png", dpi=150))
+    return p

@@ -1,0 +1,516 @@
+"""Shadowgraph frames -> the gel-air edge, the tip, the deflection ``d`` and the tip curvature ``kappa``.
+
+Method (one oriented frame: gel below air, see :func:`crease.experiment.images.orient`)
+---------------------------------------------------------------------------------------
+1. **Levels.** The frame is smoothed with a Gaussian of ``smooth_px`` (default 1 px) to beat the noise
+   down; Otsu's threshold splits the pixels into the two phases, whose medians are the grey levels of
+   gel and air; the edge is their mid level. Which phase is the air is read off the top rows.
+2. **Edge.** The edge is the mid-level iso-contour of the smoothed frame, traced by marching squares
+   (``skimage.measure.find_contours``, linear interpolation between pixel centres: sub-pixel). A traced
+   contour, unlike a column-by-column search, follows the steep walls of a sharp furrow as precisely as
+   its flat far field. The edge is the longest contour that crosses the frame from the left to the right
+   border; a frame without one is rejected (the reason names it).
+3. **Blur.** The width ``sigma`` of the edge (optics + pixel + smoothing) is measured on the flat far
+   field: an error function fitted to the column profiles across the edge in the outer tenth of the
+   frame on each side.
+4. **Tip and kappa.** Near the tip, the edge points are fitted, in orthogonal distance, with the cusp
+   curve of the paper, eq. (3) (``x = x0 + eps s + s^3/(2^(3/2) A)``, ``y = y0 + s^2/2``, tip curvature
+   ``1/eps^2``), four parameters ``x0, y0, eps, A`` (pixel units). The mid-level contour of a blurred
+   edge is displaced toward its centre of curvature by ``sigma^2 kappa(s) / 2`` (to first order: the blur
+   is a heat flow of time ``sigma^2/2``, under which a level set moves by its curvature); the fitted model
+   includes that displacement, so ``kappa`` and the tip are those of the true, unblurred edge. The fit
+   window is the part of the edge within ``window_radii`` tip radii (default 6, at least ``min_window_px``
+   = 8 px) above the tip, and never more than half of the depth; the radius is iterated.
+   The result is :attr:`FrameResult.kappa`; the fitted opening ``A`` converts to the paper's ``a``
+   (lengths in ``ell``) as ``a = A / sqrt(ell_px)``.
+5. **Deflection.** ``d`` is the depth of the fitted tip below the reference level: either the far-field
+   level of the same frame (a straight line fitted to the edge in the outer tenth of the frame on each
+   side, evaluated at the tip column), or the edge of a reference frame (default the first frame)
+   interpolated at the tip column.
+
+Accuracy (measured with :mod:`crease.experiment.synthetic`, blur 1.5 px, SNR 20; see docs/experiment.md):
+edge RMS about 0.05 px, ``d`` better than 0.1 px, ``kappa`` within about 1 % for tip radii of 10 px and
+more; the error grows as the tip sharpens below ~3 blur widths, because the first-order blur correction
+then no longer suffices.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy import ndimage as ndi
+from scipy import optimize, special
+
+from crease.errors import ConfigError, ImageError
+
+C3 = 2.0 ** 1.5  # x = eps s + s^3 / (C3 A)
+#: A frame whose lowest edge point lies less than this below the far field is flat (no furrow).
+FLAT_DEPTH_PX = 2.0
+
+
+@dataclass(frozen=True)
+class ShadowgraphOptions:
+    """Parameters of the shadowgraph analysis (pixel units unless said otherwise)."""
+
+    smooth_px: float = 1.0
+    window_radii: float = 6.0
+    min_window_px: float = 8.0
+    max_window_fraction: float = 0.5  # of the depth of the tip below the far field
+    far_field_fraction: float = 0.1  # of the frame width, on each side
+    blur_correction: bool = True
+    blur_px: float | None = None  # total edge width sigma; None: measured on the far field
+    fit_tilt: bool = False
+    min_contrast_snr: float = 3.0
+
+    def __post_init__(self):
+        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ConfigError(f"shadowgraph option {name}: must be positive, got {v}")
+        if not (math.isfinite(self.smooth_px) and self.smooth_px >= 0):
+            raise ConfigError(f"--smooth: must be >= 0 px, got {self.smooth_px}")
+        if self.far_field_fraction >= 0.5:
+            raise ConfigError("far_field_fraction: must be below 0.5")
+        if self.blur_px is not None and not (math.isfinite(self.blur_px) and self.blur_px >= 0):
+            raise ConfigError(f"--blur: must be >= 0 px, got {self.blur_px}")
+
+
+@dataclass
+class Edge:
+    """The traced gel-air edge of one frame (oriented pixel coordinates, left to right)."""
+
+    rows: np.ndarray
+    cols: np.ndarray
+    gel_level: float
+    air_level: float
+    width_px: float  # sigma of the edge profile (blur), NaN if not measured
+
+
+@dataclass
+class TipFit:
+    """Cusp-curve fit near the tip, pixel units (``y`` up = minus row)."""
+
+    col: float
+    row: float
+    eps: float  # px^(1/2)
+    A: float  # px^(1/2)
+    tilt: float  # rad
+    kappa_px: float  # 1/px
+    kappa_err_px: float
+    A_err: float
+    residual_px: float  # rms orthogonal residual
+    n_points: int
+    window_px: float
+
+
+@dataclass
+class FrameResult:
+    """Result for one frame; ``ok`` False means rejected, with ``reason``. SI units unless ``_px``."""
+
+    index: int
+    where: str
+    ok: bool
+    reason: str = ""
+    d: float = math.nan
+    kappa: float = math.nan
+    kappa_err: float = math.nan
+    a: float = math.nan
+    a_err: float = math.nan
+    tip_col: float = math.nan
+    tip_row: float = math.nan
+    ref_row: float = math.nan
+    edge_width_px: float = math.nan
+    fit_residual_px: float = math.nan
+    fit_points: int = 0
+    window_px: float = math.nan
+    profile_x: np.ndarray = field(default=None, repr=False)  # m, from the axis outward
+    profile_y: np.ndarray = field(default=None, repr=False)  # m, from the reference level, up
+    edge: Edge | None = field(default=None, repr=False)
+
+    def record(self) -> dict[str, Any]:
+        return {"frame": self.index, "where": self.where, "ok": self.ok, "reason": self.reason}
+
+
+# ----------------------------------------------------------------------------------------------------
+# edge
+# ----------------------------------------------------------------------------------------------------
+
+
+def _levels(sm: np.ndarray) -> tuple[float, float]:
+    """Grey levels ``(gel, air)`` of a smoothed frame (gel below air)."""
+    from skimage.filters import threshold_otsu
+
+    sub = sm[::4, ::4]
+    t = threshold_otsu(sub)
+    lo = float(np.median(sub[sub <= t]))
+    hi = float(np.median(sub[sub > t]))
+    nb = max(2, sm.shape[0] // 20)
+    top = float(np.median(sm[:nb]))  # the top rows are air (the gel lies below its surface level)
+    gel, air = (hi, lo) if abs(top - lo) < abs(top - hi) else (lo, hi)
+    return gel, air
+
+
+def _noise_sigma(img: np.ndarray) -> float:
+    """Pixel noise of a raw frame (MAD of horizontal second differences)."""
+    sub = img[::2, :].astype(np.float32)
+    dd = sub[:, 2:] - 2 * sub[:, 1:-1] + sub[:, :-2]
+    return float(1.4826 * np.median(np.abs(dd - np.median(dd))) / math.sqrt(6.0))
+
+
+def find_edge(img: np.ndarray, opts: ShadowgraphOptions = ShadowgraphOptions(),
+              where: str = "frame") -> Edge:
+    """Trace the gel-air edge of an oriented frame (gel below air).
+
+    Raises
+    ------
+    ImageError
+        ``"{where}: no gel-air edge ..."`` if the frame has no contrast, or no contour crosses the frame
+        from the left to the right border (the message says which).
+    """
+    from skimage.measure import find_contours
+
+    raw = np.asarray(img, dtype=np.float32)
+    sm = ndi.gaussian_filter(raw, opts.smooth_px, mode="nearest") if opts.smooth_px > 0 else raw
+    H, W = sm.shape
+    gel, air = _levels(sm)
+    noise = _noise_sigma(raw)
+    if not abs(air - gel) > opts.min_contrast_snr * max(noise, 1e-12) or air == gel:
+        raise ImageError(f"{where}: no gel-air edge (no contrast: levels {gel:.4g} and {air:.4g}, "
+                         f"noise {noise:.3g})")
+    mid = 0.5 * (gel + air)
+    contours = find_contours(sm, mid)
+    best, span_best = None, (math.nan, math.nan)
+    for c in contours:
+        cmin, cmax = float(c[:, 1].min()), float(c[:, 1].max())
+        if best is None or (cmax - cmin) > span_best[1] - span_best[0]:
+            span_best = (cmin, cmax)
+        if cmin <= 0.5 and cmax >= W - 1.5 and (best is None or len(c) > len(best)):
+            best = c
+    if best is None:
+        if not contours:
+            raise ImageError(f"{where}: no gel-air edge (no mid-level contour in the frame)")
+        for c in sorted(contours, key=len, reverse=True)[:4]:
+            ends = c[[0, -1], 0]
+            if len(c) > 10 and (np.any(ends >= H - 1.5) or np.any(ends <= 0.5)):
+                side = "bottom" if np.any(ends >= H - 1.5) else "top"
+                raise ImageError(f"{where}: the gel-air edge leaves the frame through the {side} border "
+                                 "(is the tip in view?)")
+        raise ImageError(f"{where}: no gel-air edge across the frame (the widest contour spans columns "
+                         f"{span_best[0]:.0f}-{span_best[1]:.0f} of 0-{W - 1}; is the gel below the "
+                         "air, and the edge in view?)")
+    if best[0, 1] > best[-1, 1]:
+        best = best[::-1]
+    rows, cols = best[:, 0].copy(), best[:, 1].copy()
+    touches = (rows <= 0.5) | (rows >= H - 1.5)
+    if np.any(touches[2:-2]):
+        side = "bottom" if np.any(rows[2:-2] >= H - 1.5) else "top"
+        raise ImageError(f"{where}: the gel-air edge leaves the frame through the {side} border")
+    width = math.nan
+    if opts.blur_px is None:
+        width = _edge_width(sm, rows, cols, gel, air, opts.far_field_fraction)
+    else:
+        width = math.sqrt(opts.blur_px ** 2 + opts.smooth_px ** 2 + 1.0 / 12.0)
+    return Edge(rows=rows, cols=cols, gel_level=gel, air_level=air, width_px=width)
+
+
+def _edge_width(sm, rows, cols, gel, air, frac) -> float:
+    """sigma [px] of the edge profile across the edge (erf fit, one sigma shared by many columns).
+
+    Uses the contour vertices on integer columns where the edge is nearly horizontal (slope below
+    0.3); the profile along a column is wider by ``1/cos(slope angle)``, which is divided out.
+    """
+    H, W = sm.shape
+    slope = np.gradient(rows) / np.where(np.abs(np.gradient(cols)) > 1e-9, np.gradient(cols), np.nan)
+    on_col = np.abs(cols - np.round(cols)) < 1e-6
+    flat = on_col & (np.abs(slope) < 0.3)
+    if np.count_nonzero(flat) < 10:
+        return math.nan
+    idx = np.flatnonzero(flat)
+    if idx.size > 400:
+        idx = idx[np.linspace(0, idx.size - 1, 400).astype(int)]
+    cf, rf, cos = np.round(cols[idx]).astype(int), rows[idx], 1.0 / np.sqrt(1.0 + slope[idx] ** 2)
+    offs = np.arange(-7, 8)
+    rr = np.round(rf).astype(int)[:, None] + offs[None, :]
+    ok = (rr.min(axis=1) >= 0) & (rr.max(axis=1) < H)
+    cf, rf, rr, cos = cf[ok], rf[ok], rr[ok], cos[ok]
+    if cf.size < 10:
+        return math.nan
+    prof = sm[rr, cf[:, None]]
+    z = ((prof - air) / (gel - air)).ravel()  # 0 in air (above), 1 in gel (below)
+    t = ((rr - rf[:, None]) * cos[:, None]).ravel()  # distance across the edge
+
+    def res(p):
+        return 0.5 * (1 + special.erf(t / (math.sqrt(2) * p[0]))) - z
+
+    try:
+        sol = optimize.least_squares(res, [1.5], bounds=([0.05], [20.0]))
+    except Exception:  # pragma: no cover
+        return math.nan
+    return float(sol.x[0])
+
+
+# ----------------------------------------------------------------------------------------------------
+# cusp-curve fit near the tip
+# ----------------------------------------------------------------------------------------------------
+
+
+def _curve(s, eps, A):
+    X = eps * s + s ** 3 / (C3 * A)
+    Y = 0.5 * s ** 2
+    X1 = eps + 3 * s ** 2 / (C3 * A)
+    Y1 = s
+    X2 = 6 * s / (C3 * A)
+    return X, Y, X1, Y1, X2
+
+
+def _project(px, py, eps, A, s0):
+    """Foot points ``s`` on the (tip-centred, unrotated) cusp curve nearest to points (px, py)."""
+    s = s0.copy()
+    for _ in range(8):
+        X, Y, X1, Y1, X2 = _curve(s, eps, A)
+        g = (X - px) * X1 + (Y - py) * Y1
+        gp = X1 ** 2 + Y1 ** 2 + (X - px) * X2 + (Y - py) * 1.0
+        gp = np.where(gp > 1e-12, gp, X1 ** 2 + Y1 ** 2)
+        step = g / gp
+        s = s - step
+        if np.max(np.abs(step)) < 1e-10:
+            break
+    return s
+
+
+def _initial_s(px, py, eps, A):
+    """Nearest foot point on a coarse grid of s (robust start for :func:`_project`)."""
+    smax = math.sqrt(2 * max(float(np.max(py)), 1.0)) * 1.5 + 3 * eps
+    grid = np.linspace(-smax, smax, 801)
+    X, Y = _curve(grid, eps, A)[:2]
+    d2 = (px[:, None] - X[None, :]) ** 2 + (py[:, None] - Y[None, :]) ** 2
+    return grid[np.argmin(d2, axis=1)]
+
+
+def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
+                 fit_tilt: bool = False, guess: tuple[float, float, float, float] | None = None,
+                 window_px: float = math.nan) -> TipFit:
+    """Fit the cusp curve, paper eq. (3), to edge points near a tip (orthogonal distance).
+
+    Parameters
+    ----------
+    rows, cols : ndarray
+        Edge points (oriented pixel coordinates; the tip is the lowest part, largest row).
+    sigma_px : float
+        Width of the edge blur; the mid-level contour is modelled as the cusp curve displaced toward its
+        centre of curvature by ``sigma^2 kappa / 2`` (0: no blur correction).
+    fit_tilt : bool
+        Also fit a rotation of the curve about its tip.
+    guess : (col, row, eps, A), optional
+        Starting point (pixel units); by default from the lowest point and a parabola.
+
+    Returns
+    -------
+    TipFit
+    """
+    px_all = np.asarray(cols, dtype=float)
+    py_all = -np.asarray(rows, dtype=float)
+    if guess is None:
+        i = int(np.argmax(rows))
+        c0, r0 = float(cols[i]), float(rows[i])
+        near = (r0 - rows) < 3.0
+        if np.count_nonzero(near) >= 3:
+            cc = np.polyfit(px_all[near] - c0, py_all[near] + r0, 2)
+            R0 = 1.0 / max(2 * cc[0], 1e-3)
+        else:
+            R0 = 1.0
+        eps0 = math.sqrt(max(R0, 0.05))
+        h = float(np.max(py_all) + r0)
+        half = 0.5 * (float(np.max(px_all) - np.min(px_all)))
+        lin = eps0 * math.sqrt(2 * h)
+        A0 = h ** 1.5 / (half - lin) if half > 1.2 * lin else 10.0 * h ** 0.5
+        guess = (c0, r0, eps0, A0)
+    c0, r0, eps0, A0 = guess
+    s2 = 0.5 * sigma_px ** 2
+    state = {"s": None}
+
+    def unpack(p):
+        tilt = p[4] if fit_tilt else 0.0
+        return p[0], p[1], math.exp(p[2]), math.exp(p[3]), tilt
+
+    def residual(p):
+        x0, y0, eps, A, tilt = unpack(p)
+        ct, st = math.cos(tilt), math.sin(tilt)
+        dx, dy = px_all - x0, py_all - y0
+        qx, qy = ct * dx + st * dy, -st * dx + ct * dy  # into the curve's frame
+        if state["s"] is None:
+            state["s"] = _initial_s(qx, qy, eps, A)
+        s = _project(qx, qy, eps, A, state["s"])
+        state["s"] = s
+        X, Y, X1, Y1, X2 = _curve(s, eps, A)
+        norm = np.hypot(X1, Y1)
+        nx, ny = -Y1 / norm, X1 / norm  # left normal: toward the air at the tip
+        dist = (qx - X) * nx + (qy - Y) * ny
+        if s2 > 0:
+            kap = (X1 * 1.0 - Y1 * X2) / norm ** 3
+            dist = dist - s2 * kap
+        return dist
+
+    p0 = [c0, -r0, math.log(eps0), math.log(A0)] + ([0.0] if fit_tilt else [])
+    sol = optimize.least_squares(residual, p0, method="trf", loss="soft_l1", f_scale=0.3,
+                                 x_scale=[1.0, 1.0, 0.1, 0.1] + ([0.01] if fit_tilt else []))
+    x0, y0, eps, A, tilt = unpack(sol.x)
+    r = residual(sol.x)
+    n, m = r.size, sol.x.size
+    rms = float(np.sqrt(np.mean(r ** 2)))
+    kerr, Aerr = math.nan, math.nan
+    try:
+        J = sol.jac
+        cov = np.linalg.inv(J.T @ J) * (np.sum(r ** 2) / max(n - m, 1))
+        kerr = 2.0 / eps ** 2 * math.sqrt(max(cov[2, 2], 0.0))  # d kappa = -2 kappa d log eps
+        Aerr = A * math.sqrt(max(cov[3, 3], 0.0))
+    except np.linalg.LinAlgError:
+        pass
+    return TipFit(col=float(x0), row=float(-y0), eps=float(eps), A=float(A), tilt=float(tilt),
+                  kappa_px=float(1.0 / eps ** 2), kappa_err_px=float(kerr), A_err=float(Aerr),
+                  residual_px=rms, n_points=int(n), window_px=float(window_px))
+
+
+def _tip_segment(rows, cols, i_tip, height):
+    """Indices of the contiguous edge points around ``i_tip`` within ``height`` px above the tip."""
+    r_tip = rows[i_tip]
+    inside = (r_tip - rows) <= height
+    lo = i_tip
+    while lo > 0 and inside[lo - 1]:
+        lo -= 1
+    hi = i_tip
+    while hi < len(rows) - 1 and inside[hi + 1]:
+        hi += 1
+    return slice(lo, hi + 1)
+
+
+def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str) -> TipFit:
+    """Locate the tip and fit ``kappa`` on the window near it (iterating the window on the radius)."""
+    rows, cols = edge.rows, edge.cols
+    i_tip = int(np.argmax(rows))
+    sigma = edge.width_px if (opts.blur_correction and math.isfinite(edge.width_px)) else 0.0
+    max_h = opts.max_window_fraction * depth_px
+    if not max_h >= 2.0:
+        raise ImageError(f"{where}: no furrow (the tip lies only {depth_px:.2f} px below the far field)")
+    # first guess of the radius: parabola through the lowest points
+    window = min(max(opts.min_window_px, 3.0), max_h)
+    fit = None
+    for _ in range(4):
+        seg = _tip_segment(rows, cols, i_tip, window)
+        if seg.stop - seg.start < 8:
+            raise ImageError(f"{where}: too few edge points near the tip ({seg.stop - seg.start})")
+        guess = None if fit is None else (fit.col, fit.row, fit.eps, fit.A)
+        fit = fit_cusp_tip(rows[seg], cols[seg], sigma_px=sigma, fit_tilt=opts.fit_tilt, guess=guess,
+                           window_px=window)
+        new = min(max(opts.window_radii / fit.kappa_px, opts.min_window_px), max_h)
+        if abs(new - window) < 0.05 * window:
+            window = new
+            break
+        window = new
+    fit.window_px = window
+    if not (math.isfinite(fit.kappa_px) and fit.kappa_px > 0):
+        raise ImageError(f"{where}: the tip fit failed (kappa {fit.kappa_px})")
+    W = float(np.max(cols))
+    if fit.col < 2 or fit.col > W - 2:
+        raise ImageError(f"{where}: the tip lies at the frame border (column {fit.col:.1f})")
+    return fit
+
+
+# ----------------------------------------------------------------------------------------------------
+# reference level, profile, one frame
+# ----------------------------------------------------------------------------------------------------
+
+
+def is_flat(edge: Edge, W: int, frac: float = 0.1, tol_px: float = 1.5) -> bool:
+    """True if the edge deviates from its far-field line by less than ``tol_px`` everywhere."""
+    line = far_field_line(edge, W, frac)
+    return bool(np.max(np.abs(edge.rows - np.polyval(line, edge.cols))) < tol_px)
+
+
+def far_field_line(edge: Edge, W: int, frac: float) -> np.ndarray:
+    """``(slope, intercept)`` of ``row = slope col + intercept`` through the outer edge on both sides."""
+    nf = max(3, int(frac * W))
+    far = (edge.cols < nf) | (edge.cols > W - 1 - nf)
+    if np.count_nonzero(edge.cols < nf) < 2 or np.count_nonzero(edge.cols > W - 1 - nf) < 2:
+        return np.array([0.0, float(np.median(edge.rows[far]))])
+    return np.polyfit(edge.cols[far], edge.rows[far], 1)
+
+
+def edge_row_at(edge: Edge, col: float) -> float:
+    """Row of the edge at column ``col`` (the edge is a graph of the column away from overhangs)."""
+    order = np.argsort(edge.cols, kind="stable")
+    return float(np.interp(col, edge.cols[order], edge.rows[order]))
+
+
+def half_profile(edge: Edge, fit: TipFit, ref_row: float, scale: float,
+                 spacing_px: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """The edge as a half-profile from the tip outward [m], both halves averaged at equal arc length.
+
+    ``x`` is the distance from the axis (the fitted tip column), ``y`` the height above the reference
+    level (the tip at about ``-d``). Nodes every ``spacing_px`` of arc length.
+    """
+    rows, cols = edge.rows, edge.cols
+    i0 = int(np.argmin((cols - fit.col) ** 2 + (rows - fit.row) ** 2))
+    out = []
+    for part in (slice(i0, None), slice(i0, None, -1) if i0 > 0 else slice(0, 1)):
+        r, c = rows[part], cols[part]
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(c)))])
+        out.append((arc, np.abs(c - fit.col), ref_row - r))
+    L = min(out[0][0][-1], out[1][0][-1])
+    n = int(L / spacing_px) + 1
+    s = np.arange(n) * spacing_px
+    xs = [np.interp(s, a, x) for a, x, _ in out]
+    ys = [np.interp(s, a, y) for a, _, y in out]
+    x = 0.5 * (xs[0] + xs[1])
+    y = 0.5 * (ys[0] + ys[1])
+    return x * scale, y * scale
+
+
+def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, where: str = "frame",
+                  opts: ShadowgraphOptions = ShadowgraphOptions(),
+                  reference: Edge | None = None, keep_edge: bool = False) -> FrameResult:
+    """Analyse one oriented frame; raise :class:`ImageError` if it must be rejected.
+
+    Parameters
+    ----------
+    img : ndarray
+        Oriented frame (gel below air).
+    scale : float
+        Metre per pixel.
+    ell : float
+        Length unit [m] for the opening parameter ``a``.
+    reference : Edge, optional
+        The edge of the reference frame (reference level from a frame); None: the far field.
+    """
+    H, W = img.shape
+    edge = find_edge(img, opts, where)
+    line = far_field_line(edge, W, opts.far_field_fraction)
+    i_tip = int(np.argmax(edge.rows))
+    depth = edge.rows[i_tip] - float(np.polyval(line, edge.cols[i_tip]))
+    if depth < FLAT_DEPTH_PX:
+        # a flat surface (before deformation): d from the lowest point, no tip curvature
+        col = float(edge.cols[i_tip])
+        ref_row = float(np.polyval(line, col)) if reference is None else edge_row_at(reference, col)
+        return FrameResult(index=index, where=where, ok=True, d=(edge.rows[i_tip] - ref_row) * scale,
+                           reason=f"flat: no furrow (the lowest point lies {depth:.2f} px below the "
+                           "far field); kappa undefined", tip_col=col, tip_row=float(edge.rows[i_tip]),
+                           ref_row=ref_row, edge_width_px=edge.width_px,
+                           edge=edge if keep_edge else None)
+    fit = fit_tip(edge, opts, depth_px=depth, where=where)
+    if reference is None:
+        ref_row = float(np.polyval(line, fit.col))
+    else:
+        ref_row = edge_row_at(reference, fit.col)
+    d = (fit.row - ref_row) * scale
+    ell_px = ell / scale
+    a = fit.A / math.sqrt(ell_px)
+    px, py = half_profile(edge, fit, ref_row, scale)
+    return FrameResult(index=index, where=where, ok=True, d=d, kappa=fit.kappa_px / scale,
+                       kappa_err=fit.kappa_err_px / scale, a=a, a_err=fit.A_err / math.sqrt(ell_px),
+                       tip_col=fit.col, tip_row=fit.row, ref_row=ref_row, edge_width_px=edge.width_px,
+                       fit_residual_px=fit.residual_px, fit_points=fit.n_points,
+                       window_px=fit.window_px, profile_x=px, profile_y=py,
+                       edge=edge if keep_edge else None)
