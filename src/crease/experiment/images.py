@@ -175,7 +175,7 @@ def read_frame(ref: FrameRef) -> np.ndarray:
         else:
             import imageio.v3 as iio
 
-            arr = iio.imread(ref.file)
+            arr = iio.imread(ref.file, plugin="pillow")
     except ImageError:
         raise
     except Exception as exc:

@@ -33,6 +33,7 @@ Accuracy on synthetic creases (:mod:`crease.experiment.synthetic`), see docs/exp
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -82,7 +83,9 @@ def locate(img: np.ndarray, opts: ParticleOptions, minmass: float) -> "Any":
     kw = {"minmass": minmass, "percentile": opts.percentile}
     if opts.separation is not None:
         kw["separation"] = opts.separation
-    return tp.locate(np.asarray(img), int(opts.diameter), engine="python", **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # trackpy's pandas deprecation warnings
+        return tp.locate(np.asarray(img), int(opts.diameter), engine="python", **kw)
 
 
 def auto_minmass(img: np.ndarray, opts: ParticleOptions) -> float:
@@ -100,8 +103,10 @@ def link(features, opts: ParticleOptions):
     tp.quiet()
     if len(features) == 0:
         return features.assign(particle=np.zeros(0, dtype=int))
-    return tp.link(features, opts.search_range, memory=opts.memory, adaptive_stop=0.5,
-                   adaptive_step=0.9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return tp.link(features, opts.search_range, memory=opts.memory, adaptive_stop=0.5,
+                       adaptive_step=0.9)
 
 
 def pairs(tracks, frame: int, reference_frame: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -64,6 +64,7 @@ class ShadowgraphOptions:
     blur_px: float | None = None  # total edge width sigma; None: measured on the far field
     fit_tilt: bool = False
     min_contrast_snr: float = 3.0
+    a0: float = 1.0  # starting value of the opening a (lengths in ell)
 
     def __post_init__(self):
         for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction"):
@@ -144,9 +145,12 @@ def _levels(sm: np.ndarray) -> tuple[float, float]:
     from skimage.filters import threshold_otsu
 
     sub = sm[::4, ::4]
+    if float(sub.max()) == float(sub.min()):
+        v = float(sub.flat[0])
+        return v, v
     t = threshold_otsu(sub)
     lo = float(np.median(sub[sub <= t]))
-    hi = float(np.median(sub[sub > t]))
+    hi = float(np.median(sub[sub > t])) if np.any(sub > t) else lo
     nb = max(2, sm.shape[0] // 20)
     top = float(np.median(sm[:nb]))  # the top rows are air (the gel lies below its surface level)
     gel, air = (hi, lo) if abs(top - lo) < abs(top - hi) else (lo, hi)
@@ -292,7 +296,7 @@ def _initial_s(px, py, eps, A):
 
 def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
                  fit_tilt: bool = False, guess: tuple[float, float, float, float] | None = None,
-                 window_px: float = math.nan) -> TipFit:
+                 window_px: float = math.nan, A0: float | None = None) -> TipFit:
     """Fit the cusp curve, paper eq. (3), to edge points near a tip (orthogonal distance).
 
     Parameters
@@ -305,7 +309,11 @@ def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
     fit_tilt : bool
         Also fit a rotation of the curve about its tip.
     guess : (col, row, eps, A), optional
-        Starting point (pixel units); by default from the lowest point and a parabola.
+        Starting point (pixel units); by default from the lowest point and a parabola, and ``A0``.
+    A0 : float, optional
+        Starting opening ``A`` [px^(1/2)] (``a sqrt(ell_px)``; default from the width of the window).
+        The fit keeps ``A`` within a factor ``e^7`` of its start: a window much smaller than the tip
+        radius does not constrain it, and without a bound it runs off to the parabola limit.
 
     Returns
     -------
@@ -323,10 +331,11 @@ def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
         else:
             R0 = 1.0
         eps0 = math.sqrt(max(R0, 0.05))
-        h = float(np.max(py_all) + r0)
-        half = 0.5 * (float(np.max(px_all) - np.min(px_all)))
-        lin = eps0 * math.sqrt(2 * h)
-        A0 = h ** 1.5 / (half - lin) if half > 1.2 * lin else 10.0 * h ** 0.5
+        if A0 is None:
+            h = float(np.max(py_all) + r0)
+            half = 0.5 * (float(np.max(px_all) - np.min(px_all)))
+            lin = eps0 * math.sqrt(2 * h)
+            A0 = h ** 1.5 / (half - lin) if half > 1.2 * lin else 10.0 * h ** 0.5
         guess = (c0, r0, eps0, A0)
     c0, r0, eps0, A0 = guess
     s2 = 0.5 * sigma_px ** 2
@@ -355,7 +364,12 @@ def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
         return dist
 
     p0 = [c0, -r0, math.log(eps0), math.log(A0)] + ([0.0] if fit_tilt else [])
+    lA = math.log(A0 if A0 is not None and A0 > 0 else guess[3])
+    lo = [-np.inf, -np.inf, -np.inf, lA - 7.0] + ([-0.5] if fit_tilt else [])
+    hi = [np.inf, np.inf, np.inf, lA + 7.0] + ([0.5] if fit_tilt else [])
+    p0[3] = float(np.clip(p0[3], lo[3] + 1e-6, hi[3] - 1e-6))
     sol = optimize.least_squares(residual, p0, method="trf", loss="soft_l1", f_scale=0.3,
+                                 bounds=(lo, hi),
                                  x_scale=[1.0, 1.0, 0.1, 0.1] + ([0.01] if fit_tilt else []))
     x0, y0, eps, A, tilt = unpack(sol.x)
     r = residual(sol.x)
@@ -387,7 +401,8 @@ def _tip_segment(rows, cols, i_tip, height):
     return slice(lo, hi + 1)
 
 
-def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str) -> TipFit:
+def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str,
+            A0: float | None = None) -> TipFit:
     """Locate the tip and fit ``kappa`` on the window near it (iterating the window on the radius)."""
     rows, cols = edge.rows, edge.cols
     i_tip = int(np.argmax(rows))
@@ -404,7 +419,7 @@ def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str
             raise ImageError(f"{where}: too few edge points near the tip ({seg.stop - seg.start})")
         guess = None if fit is None else (fit.col, fit.row, fit.eps, fit.A)
         fit = fit_cusp_tip(rows[seg], cols[seg], sigma_px=sigma, fit_tilt=opts.fit_tilt, guess=guess,
-                           window_px=window)
+                           window_px=window, A0=A0)
         new = min(max(opts.window_radii / fit.kappa_px, opts.min_window_px), max_h)
         if abs(new - window) < 0.05 * window:
             window = new
@@ -499,7 +514,7 @@ def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, 
                            "far field); kappa undefined", tip_col=col, tip_row=float(edge.rows[i_tip]),
                            ref_row=ref_row, edge_width_px=edge.width_px,
                            edge=edge if keep_edge else None)
-    fit = fit_tip(edge, opts, depth_px=depth, where=where)
+    fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=opts.a0 * math.sqrt(ell / scale))
     if reference is None:
         ref_row = float(np.polyval(line, fit.col))
     else:
