@@ -23,7 +23,10 @@ Pipeline (:func:`track_particles`, then :func:`measure_fold` per frame)
    is fitted by robust least squares to the particles within a few spacings of the axis above T and
    around T (side +- from the reference position relative to O): O, T, A, y_C, beta. ``L = y_C - y_T``.
    A frame whose particles near T do not follow the fold solution (rms residual above
-   ``max_fold_rms_px``) has no fold: ``L = 0``. The deflection at the axis is that of C,
+   ``max_fold_rms_px``) has no fold: ``L = 0``; so has one whose surface near T only closes to a wedge:
+   the fit near T is made in the incompressible family ``phi' = m phi``, ``r = rho / sqrt m``
+   (``m = 2`` the fold solution), and ``m < 2 - wedge_tolerance`` means an open wedge (opening angle
+   ``(2 - m) 180 deg``), no contact. The deflection at the axis is that of C,
    ``d = Y_O - y_C`` (the reference surface level minus the height of C).
 
 Coordinates: pixel units internally with ``x`` = column, ``y`` = minus row (up); results in metres.
@@ -58,6 +61,7 @@ class ParticleOptions:
     fit_radius_px: float | None = None  # particles this close to T fit the fold solution
     strip_px: float | None = None  # half-width of the strip along the axis used for C
     max_fold_rms_px: float = 1.0
+    wedge_tolerance: float = 0.03  # m < 2 - this at T: an open wedge, no contact
 
     def __post_init__(self):
         if int(self.diameter) != self.diameter or self.diameter < 3 or self.diameter % 2 == 0:
@@ -160,6 +164,17 @@ def _fold(P: np.ndarray, O, T) -> np.ndarray:
     Y = np.minimum(P[:, 1] - O[1], 0.0)
     x, y = fold_map(X, Y)
     return np.column_stack([T[0] + x, T[1] + y])
+
+
+def _wedge(P: np.ndarray, O, T, m: float) -> np.ndarray:
+    """The incompressible family ``phi' = m phi``, ``r = rho / sqrt(m)`` (m = 2: the fold solution;
+    m < 2: the surface near T closes only to a wedge of opening angle ``(2 - m) 180 deg``, no contact)."""
+    X = P[:, 0] - O[0]
+    Y = np.minimum(P[:, 1] - O[1], 0.0)
+    rho = np.hypot(X, Y)
+    phi = np.arctan2(X, -Y) * m
+    r = rho / math.sqrt(m)
+    return np.column_stack([T[0] + r * np.sin(phi), T[1] - r * np.cos(phi)])
 
 
 def _crease(P: np.ndarray, O, T, A, yC, beta) -> np.ndarray:
@@ -285,16 +300,21 @@ def measure_fold(P_rc: np.ndarray, p_rc: np.ndarray, opts: ParticleOptions = Par
         Ps, ps = P[sel], p[sel]
 
         def res_fold(q):
-            return (_fold(Ps, q[:2], q[2:]) - ps).ravel()
+            return (_wedge(Ps, q[:2], q[2:4], q[4]) - ps).ravel()
 
-        sol = optimize.least_squares(res_fold, np.concatenate([O, T]), loss="soft_l1", f_scale=0.5)
-        O, T = sol.x[:2], sol.x[2:]
+        sol = optimize.least_squares(res_fold, np.concatenate([O, T, [2.0 - 1e-6]]), loss="soft_l1",
+                                     f_scale=0.5, bounds=([-np.inf] * 4 + [1.0], [np.inf] * 4 + [2.0]))
+        O, T, m = sol.x[:2], sol.x[2:4], float(sol.x[4])
         r = res_fold(sol.x)
         rms = float(np.sqrt(np.median(r ** 2)))
     n_tip = int(np.count_nonzero(sel))
     if not rms <= opts.max_fold_rms_px:
         return FoldMeasurement(ok=True, reason=f"no fold (fold-solution rms {rms:.2f} px)", L_px=0.0,
                                fold_rms_px=rms, n_tip=n_tip, tip=tuple(T), origin=tuple(O))
+    if m < 2.0 - opts.wedge_tolerance:
+        return FoldMeasurement(ok=True, reason=f"no contact (the surface closes to a wedge of "
+                               f"{(2.0 - m) * 180:.1f} deg at T)", L_px=0.0, fold_rms_px=rms,
+                               n_tip=n_tip, tip=tuple(T), origin=tuple(O))
 
     # 2. the end C of the contact: scan y_C with the opening linear, then refine everything
     ws = opts.strip_px or 2.5 * sp
