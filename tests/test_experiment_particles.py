@@ -91,3 +91,17 @@ def test_open_wedge_has_no_long_fold(rng):
         x, y = CreaseField(L=30.0, t=t, **FIELD)(X, Y)
         m = measure_fold(np.column_stack([X, -Y]), np.column_stack([x, -y]))
         assert not (m.ok and m.L_px > 3.0)
+
+
+def test_field_from_samples_reproduces_the_field(rng):
+    """A simulated displacement field given at nodes (here the analytic crease sampled on a grid)."""
+    from crease.experiment.synthetic import field_from_samples
+
+    f = CreaseField(L=25.0, **FIELD)
+    Xg, Yg = np.meshgrid(np.linspace(-150, 150, 151), np.linspace(-200, -40, 81))
+    x, y = f(Xg, Yg)
+    g = field_from_samples(Xg, Yg, x - Xg, y - Yg)
+    Xq, Yq = rng.uniform(-100, 100, 200), rng.uniform(-150, -60, 200)
+    xq, yq = g(Xq, Yq)
+    xe, ye = f(Xq, Yq)
+    assert np.nanmax(np.hypot(xq - xe, yq - ye)) < 0.2

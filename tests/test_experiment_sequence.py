@@ -97,6 +97,12 @@ def test_bad_frames_are_listed_and_skipped(synthetic, tmp_path):
     ds = res.branch
     assert np.all(np.isnan(ds["d"].values[5:])) and np.all(np.isfinite(ds["d"].values[:5]))
     assert list(ds["rejected"].values) == [0] * 5 + [1] * 3
+    assert set(res.summary["frames"]) >= {"total", "analysed", "rejected"}
+    # two worker processes give the same branch
+    par = sequence.analyse_shadowgraph(folder, scale_um=10.0, out=tmp_path / "run2", ell_mm=2.4,
+                                       figures=False, workers=2)
+    np.testing.assert_array_equal(par.branch["kappa"].values, ds["kappa"].values)
+    assert [r["frame"] for r in par.rejected] == [5, 6, 7]
     # strict: the first bad frame stops the run, exit code 2, one line naming file and frame
     r = runner.invoke(app, ["analyze", "shadowgraph", str(folder), "--scale", "10", "--out",
                             str(tmp_path / "strict"), "--strict", "--no-progress"])

@@ -119,3 +119,22 @@ def test_flat_frame_has_no_curvature(rng):
     res = analyse_frame(img, scale=SCALE, ell=ELL)
     assert res.ok and math.isnan(res.kappa) and "flat" in res.reason
     assert abs(res.d) < 1.0 * SCALE
+
+
+def test_render_from_a_simulated_profile(rng):
+    """A profile given as arrays (a simulation's surface_x, surface_y) renders and analyses like the
+    analytic furrow: here the theory's cusp curve itself, tip radius 12 px, joined to a flat far field."""
+    from crease.theory.similarity import cusp_curve
+
+    R = 12 * SCALE
+    eps = math.sqrt(R / ELL)
+    s = np.linspace(0, 0.9, 3000)
+    x, y = cusp_curve(s, eps, 1.2)
+    x, y = x * ELL, y * ELL - 60 * SCALE  # tip 60 px below the reference level
+    keep = y < 0
+    x = np.concatenate([x[keep], [x[keep][-1] + 1e-9, 1.0]])
+    y = np.concatenate([y[keep], [0.0, 0.0]])
+    img, truth = render_shadowgraph((x, y), SHAPE, scale=SCALE, rng=rng)
+    res = analyse_frame(img, scale=SCALE, ell=ELL)
+    assert abs(res.kappa * R - 1) < 0.03
+    assert abs((res.tip_row - truth.ref_row) - 60) < 0.5

@@ -140,15 +140,31 @@ def displacement_grid(P: np.ndarray, p: np.ndarray, cols: np.ndarray, rows: np.n
     Returns ``(u_col, u_row)`` of shape ``(len(rows), len(cols))`` in pixels, NaN outside the convex
     hull of the particles.
     """
-    from scipy.interpolate import LinearNDInterpolator
-
     C, R = np.meshgrid(cols, rows)
     if len(P) < 3:
         nan = np.full(C.shape, np.nan)
         return nan, nan.copy()
-    ip = LinearNDInterpolator(P, p - P)
-    u = ip(np.column_stack([C.ravel(), R.ravel()]))
+    u = interpolate_linear(P, p - P, np.column_stack([C.ravel(), R.ravel()]))
     return u[:, 0].reshape(C.shape), u[:, 1].reshape(C.shape)
+
+
+def interpolate_linear(points: np.ndarray, values: np.ndarray, query: np.ndarray) -> np.ndarray:
+    """Piecewise-linear interpolation on the Delaunay triangulation of scattered 2-D ``points``.
+
+    ``values`` has shape (n,) or (n, k); NaN outside the convex hull. (matplotlib's triangle finder:
+    scipy's ``find_simplex`` walk was pathologically slow, seconds per hundred points, here.)
+    """
+    import matplotlib.tri as mtri
+
+    values = np.asarray(values, dtype=float)
+    vals = values.reshape(len(points), -1)
+    tri = mtri.Triangulation(points[:, 0], points[:, 1])
+    out = np.empty((len(query), vals.shape[1]))
+    finder = tri.get_trifinder()
+    for j in range(vals.shape[1]):
+        f = mtri.LinearTriInterpolator(tri, vals[:, j], trifinder=finder)
+        out[:, j] = np.ma.filled(f(query[:, 0], query[:, 1]).astype(float), np.nan)
+    return out.reshape((len(query),) + values.shape[1:])
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -335,17 +351,26 @@ def measure_fold(P_rc: np.ndarray, p_rc: np.ndarray, opts: ParticleOptions = Par
         side = np.sign(Pm[:, 0] - O[0])
         dx = pm[:, 0] - q[:, 0]
         aq = np.abs(q[:, 0] - T[0])
-        best = (math.inf, T[1], 0.0, 0.0)
-        for yc in np.arange(T[1], y_hi - 2 * sp, 0.25):
-            b = side * np.clip(q[:, 1] - yc, 0.0, None) ** 1.5
-            if not np.any(b):
-                continue
-            B = np.column_stack([b, b * aq])
-            c, *_ = np.linalg.lstsq(B, dx, rcond=None)
-            rr = float(np.sum(np.abs(B @ c - dx)))  # L1: robust to mislinked particles
-            if rr < best[0]:
-                best = (rr, yc, c[0], c[1] / c[0] if c[0] != 0 else 0.0)
-        _, yC, A, beta = best
+        # all candidates at once: dx = c1 b + c2 b |x| with b = +-(y - y_C)_+^(3/2), least squares
+        # for (c1, c2) per candidate, the best candidate by the L1 misfit (robust to mislinks)
+        yc = np.arange(T[1], max(y_hi - 2 * sp, T[1] + 0.25), 0.25)
+        b = side[None, :] * np.clip(q[None, :, 1] - yc[:, None], 0.0, None) ** 1.5
+        s11 = np.sum(b * b, axis=1)
+        s12 = np.sum(b * b * aq, axis=1)
+        s22 = np.sum(b * b * aq * aq, axis=1)
+        r1 = b @ dx
+        r2 = (b * aq) @ dx
+        det = s11 * s22 - s12 ** 2
+        good = det > 1e-12 * np.maximum(s11 * s22, 1e-300)
+        det = np.where(good, det, 1.0)
+        c1 = np.where(good, (s22 * r1 - s12 * r2) / det, 0.0)
+        c2 = np.where(good, (s11 * r2 - s12 * r1) / det, 0.0)
+        misfit = np.sum(np.abs(c1[:, None] * b + c2[:, None] * b * aq - dx), axis=1)
+        misfit = np.where(good, misfit, np.inf)
+        k = int(np.argmin(misfit))
+        yC = float(yc[k]) if np.isfinite(misfit[k]) else float(T[1])
+        A = float(c1[k])
+        beta = float(c2[k] / c1[k]) if c1[k] != 0 else 0.0
         L_est = yC - T[1]
         y_new = T[1] + min(h_top, L_est + max(L_est, 12 * sp))
         if abs(y_new - y_hi) < sp:

@@ -425,13 +425,13 @@ def field_from_samples(X: np.ndarray, Y: np.ndarray, ux: np.ndarray, uy: np.ndar
     Returns ``f(X, Y) -> (x, y)`` by piecewise-linear interpolation of the displacement (NaN outside the
     sampled region). Any units, the same for all arguments.
     """
-    from scipy.interpolate import LinearNDInterpolator
+    from crease.experiment.particles import interpolate_linear
 
-    pts = np.column_stack([np.ravel(X), np.ravel(Y)])
-    ip = LinearNDInterpolator(pts, np.column_stack([np.ravel(ux), np.ravel(uy)]))
+    pts = np.column_stack([np.ravel(X), np.ravel(Y)]).astype(float)
+    vals = np.column_stack([np.ravel(ux), np.ravel(uy)]).astype(float)
 
     def f(Xq, Yq):
-        u = ip(np.column_stack([np.ravel(Xq), np.ravel(Yq)]))
+        u = interpolate_linear(pts, vals, np.column_stack([np.ravel(Xq), np.ravel(Yq)]))
         return np.ravel(Xq) + u[:, 0], np.ravel(Yq) + u[:, 1]
 
     return f
