@@ -35,7 +35,8 @@ class FurrowConfig:
     radius: float = 2.1  # R [mm]
     gap: float = 2.4  # ell [mm]
     modulus: float = 1000.0  # mu [Pa]
-    surface_tension: float = 0.0  # gamma [N/m]
+    surface_tension: float = 0.0  # gamma [N/m], gel-air
+    wall_tension: float = 0.0  # gamma_w [N/m], gel-liquid on the inclusion wall
     half_width: float = 15.0  # container half-width [mm]
     center_height: float = 0.0  # inclusion centre above the bottom [mm]
     tip_size: float = 1e-3  # element size at the tip [ell]
@@ -91,6 +92,8 @@ class FurrowConfig:
         need(finite(self.modulus) and self.modulus > 0, "modulus", "> 0 Pa", self.modulus)
         need(finite(self.surface_tension) and self.surface_tension >= 0, "surface-tension", ">= 0 N/m",
              self.surface_tension)
+        need(finite(self.wall_tension) and self.wall_tension >= 0, "wall-tension", ">= 0 N/m",
+             self.wall_tension)
         need(finite(self.half_width) and self.half_width > 1.2 * self.radius, "half-width",
              f"> 1.2 x radius = {1.2 * self.radius:g} mm", self.half_width)
         need(self.gap < self.half_width, "gap", f"smaller than the slab half-width {self.half_width:g} mm",
@@ -125,6 +128,11 @@ class FurrowConfig:
     def domain(self) -> InclusionDomain:
         return InclusionDomain(radius=self.radius / self.gap, center_height=self.center_height / self.gap,
                                half_width=self.half_width / self.gap)
+
+    @property
+    def wall_tension_nd(self) -> float:
+        """gamma_w / (mu ell)."""
+        return self.wall_tension / (self.modulus * self.ell)
 
     @property
     def surface_tension_nd(self) -> float:

@@ -34,11 +34,16 @@ from crease.solver import NewtonSolver
 
 log = logging.getLogger(__name__)
 
-#: an element whose mean det F falls below this has (nearly) inverted
-MIN_DET_F = 0.2
+#: the incompressible solution has det F = 1; an element whose mean det F falls below this is so
+#: distorted that the mesh no longer resolves the deformation there (mesh-scale folding)
+MIN_DET_F = 0.8
 #: surface stretch below which the free surface is taken to have folded at the mesh scale; below
 #: Biot's plane-strain surface-instability stretch 0.544, which a smooth furrow cannot reach
 MIN_SURFACE_STRETCH = 0.5
+#: radius (ell) of the region around the foot of the inclusion excluded from the det F monitor, and
+#: the det F below which an element there counts as inverted
+FOOT_RADIUS = 0.05
+MIN_FOOT_DET_F = 0.2
 #: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
 #: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
 #: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
@@ -59,6 +64,7 @@ class StepRecord:
     energy: float
     newton_iterations: int
     min_det_F: float
+    foot_min_det_F: float
     min_surface_stretch: float
     wall_min_stretch: float
     surface_x: np.ndarray = field(repr=False)
@@ -91,6 +97,12 @@ class Deflation:
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
         self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
+        # The foot of the inclusion on the bonded bottom is a stress singularity: elements there are
+        # distorted at every resolution, so they are monitored apart (``foot_min_det_F``).
+        dom = model.domain
+        foot = math.sqrt(max(dom.radius**2 - dom.center_height**2, 0.0))
+        near_foot = np.hypot(self._centers[:, 0] - foot, self._centers[:, 1]) < FOOT_RADIUS
+        self._foot = near_foot if dom.center_height < dom.radius else np.zeros_like(near_foot)
         self._prev_vec: np.ndarray | None = None
         self._prev_load: float | None = None
 
@@ -112,10 +124,15 @@ class Deflation:
         return StepRecord(
             step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
             d=deflection(y), kappa=kappa, kappa_resolved=resolved, energy=m.energy(),
-            newton_iterations=iterations, min_det_F=float(self._detf.vec.FV().NumPy().min()),
+            newton_iterations=iterations, min_det_F=self._min_det_f(~self._foot),
+            foot_min_det_F=self._min_det_f(self._foot),
             min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
             wall_min_stretch=self.wall_min_stretch(), surface_x=x, surface_y=y,
         )
+
+    def _min_det_f(self, mask: np.ndarray) -> float:
+        vals = self._detf.vec.FV().NumPy()
+        return float(vals[mask].min()) if mask.any() else float("nan")
 
     def _wall_stretches(self) -> tuple[np.ndarray, np.ndarray]:
         """Mean stretch of each wall segment along the wall (the hoop compression in 2D), and its index."""
@@ -139,19 +156,25 @@ class Deflation:
 
     def check(self, rec: StepRecord, prev: StepRecord | None) -> StopInfo | None:
         """The monitors; None if the step is healthy."""
+        if rec.foot_min_det_F < MIN_FOOT_DET_F:
+            i = int(np.argmin(np.where(self._foot, self._detf.vec.FV().NumPy(), np.inf)))
+            where = tuple(self._centers[i])
+            return StopInfo("wall_instability", f"the foot of the inclusion (a singular corner on the "
+                            f"bonded bottom) inverts: element at X = ({where[0]:.4g}, {where[1]:.4g}) ell "
+                            f"has mean det F = {rec.foot_min_det_F:.3g}", where,
+                            {"foot_min_det_F": rec.foot_min_det_F, "wall_min_stretch": rec.wall_min_stretch})
         if rec.min_det_F < MIN_DET_F:
-            i = int(np.argmin(self._detf.vec.FV().NumPy()))
+            i = int(np.argmin(np.where(self._foot, np.inf, self._detf.vec.FV().NumPy())))
             where = tuple(self._centers[i])
             wall = self._distance_to_wall(where) < self._distance_to_top(where)
             reason = "wall_instability" if wall else "surface_folding"
-            return StopInfo(reason, f"element at X = ({where[0]:.4g}, {where[1]:.4g}) ell has det F = "
-                            f"{rec.min_det_F:.3g}; wall stretch {rec.wall_min_stretch:.3f}", where,
-                            {"min_det_F": rec.min_det_F, "wall_min_stretch": rec.wall_min_stretch})
-        if self.model.inclusion == "liquid" and rec.wall_min_stretch < WALL_CREASE_STRETCH[self.model.geometry]:
-            return StopInfo("wall_instability", f"inclusion wall compressed to stretch "
-                            f"{rec.wall_min_stretch:.3f}, below its creasing threshold "
-                            f"{WALL_CREASE_STRETCH[self.model.geometry]:.3f}", self._wall_min_location(),
-                            {"wall_min_stretch": rec.wall_min_stretch})
+            threshold = WALL_CREASE_STRETCH[self.model.geometry]
+            return StopInfo(reason, f"element at X = ({where[0]:.4g}, {where[1]:.4g}) ell has mean det F = "
+                            f"{rec.min_det_F:.3g}; smallest wall stretch {rec.wall_min_stretch:.3f} (creasing "
+                            f"threshold {threshold:.3f})", where,
+                            {"min_det_F": rec.min_det_F, "wall_min_stretch": rec.wall_min_stretch,
+                             "wall_crease_threshold": threshold,
+                             "wall_min_stretch_at": list(self._wall_min_location())})
         st = surface_stretch(self.sampler.X, rec.surface_x, rec.surface_y)
         if st.min() < MIN_SURFACE_STRETCH or rec.surface_x.min() < -1e-9 * max(1.0, abs(rec.surface_x).max()):
             i = int(np.argmin(st))

@@ -58,7 +58,8 @@ def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
         "energy": (col("energy") * mu * ell**vol_dim, "J/m" if vol_dim == 2 else "J",
                    "elastic + surface energy of the whole body"),
         "newton_iterations": (col("newton_iterations"), "1", "Newton iterations of the step"),
-        "min_det_F": (col("min_det_F"), "1", "smallest element-mean det F"),
+        "min_det_F": (col("min_det_F"), "1", "smallest element-mean det F (away from the inclusion foot)"),
+        "foot_min_det_F": (col("foot_min_det_F"), "1", "smallest element-mean det F near the inclusion foot"),
         "min_surface_stretch": (col("min_surface_stretch"), "1", "smallest stretch along the free surface"),
         "wall_min_stretch": (col("wall_min_stretch"), "1", "smallest stretch along the inclusion wall"),
         "kappa_resolved": (col("kappa_resolved"), "1", "1 if the tip fit window holds enough mesh nodes"),
@@ -120,6 +121,7 @@ def _records_from_dataset(ds: xr.Dataset, cfg: FurrowConfig) -> list:
             pressure=g("pressure") / mu, d=g("d") / ell, kappa=g("kappa") * ell,
             kappa_resolved=bool(g("kappa_resolved")), energy=g("energy") / (mu * ell**vol_dim),
             newton_iterations=int(g("newton_iterations")), min_det_F=g("min_det_F"),
+            foot_min_det_F=g("foot_min_det_F"),
             min_surface_stretch=g("min_surface_stretch"), wall_min_stretch=g("wall_min_stretch"),
             surface_x=ds["surface_x"].values[i] / ell, surface_y=ds["surface_y"].values[i] / ell,
             wall_s=g("step_wall_s")))
@@ -149,7 +151,8 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
                           refine_width=cfg.refine_width, order=cfg.order)
     t_mesh = time.perf_counter() - t
     model = InclusionModel(mesh=mesh, domain=domain, geometry=cfg.geometry,
-                           surface_tension=cfg.surface_tension_nd, inclusion=cfg.inclusion, order=cfg.order)
+                           surface_tension=cfg.surface_tension_nd, wall_tension=cfg.wall_tension_nd,
+                           inclusion=cfg.inclusion, order=cfg.order)
     deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
                           initial_step=min(cfg.initial_step, cfg.max_step), max_step=cfg.max_step, min_step=cfg.min_step,
                           max_steps=cfg.max_steps)

@@ -48,7 +48,8 @@ class InclusionModel:
     mesh: ngs.Mesh
     domain: InclusionDomain
     geometry: Geometry = "plane"
-    surface_tension: float = 0.0  # gamma / (mu ell)
+    surface_tension: float = 0.0  # gamma / (mu ell), gel-air on the free surface
+    wall_tension: float = 0.0  # gamma_w / (mu ell), gel-liquid on the inclusion wall
     inclusion: InclusionModelName = "liquid"
     order: int = 2
     material: NeoHookean = NeoHookean()
@@ -74,6 +75,8 @@ class InclusionModel:
         surf = self._surface_density(trial)
         if surf is not None:
             self.lagrangian += ngs.Variation(surf * ngs.ds("top"))
+        if self.wall_tension and self.inclusion == "liquid":
+            self.lagrangian += ngs.Variation(self._tension_density(trial, self.wall_tension) * ngs.ds("inclusion"))
         if self.inclusion == "liquid":
             pin = trial[3]
             volume_density = self._volume_density(trial[0], trial[1])
@@ -94,11 +97,15 @@ class InclusionModel:
         ft = ngs.CF((t[0] + gx * t, t[1] + gy * t))
         return ngs.sqrt(ft * ft)
 
+    def _tension_density(self, trial, gamma):
+        """gamma times the deformed area element of a boundary (whole body)."""
+        ux, uy = trial[0], trial[1]
+        return gamma * self._deformed_line_element(ux, uy) * surface_weight(self.geometry, ux)
+
     def _surface_density(self, trial):
         if self.surface_tension == 0.0:
             return None
-        ux, uy = trial[0], trial[1]
-        return self.surface_tension * self._deformed_line_element(ux, uy) * surface_weight(self.geometry, ux)
+        return self._tension_density(trial, self.surface_tension)
 
     def _volume_density(self, ux, uy):
         """Boundary density on the cavity wall whose integral is the whole inclusion volume.

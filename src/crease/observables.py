@@ -66,27 +66,27 @@ def tip_curvature(X: np.ndarray, x: np.ndarray, y: np.ndarray, vertices: np.ndar
     Returns ``(kappa, resolved)``; ``resolved`` is False if the window holds fewer than ``min_nodes``
     mesh vertices (the tip is then not resolved by the mesh and kappa is a lower bound).
     """
+    # Start from the widest window and shrink it to the tip radius: a window of a few mesh nodes
+    # would measure mesh-scale ripples at the tip, not the furrow's curvature.
     kappa = None
     n_win = max(8, min_nodes)
     for _ in range(30):
-        if kappa is None or not np.isfinite(kappa) or kappa <= 0:
+        width = MAX_WINDOW if kappa is None else min(window / kappa, MAX_WINDOW)
+        sel = np.nonzero(x <= width)[0]
+        if sel.size < n_win:
             sel = np.arange(min(n_win, X.size))
-        else:
-            sel = np.nonzero(x <= min(window / kappa, MAX_WINDOW))[0]
-            if sel.size < n_win:
-                sel = np.arange(min(n_win, X.size))
         Xs, xs, ys = X[sel], x[sel], y[sel]
         A = np.column_stack([Xs, Xs**3])
         a1, _ = np.linalg.lstsq(A, xs, rcond=None)[0]
         B = np.column_stack([np.ones_like(Xs), Xs**2, Xs**4])
         _, b2, _ = np.linalg.lstsq(B, ys, rcond=None)[0]
         new = 2.0 * b2 / a1**2
+        if not np.isfinite(new) or new <= 0:
+            return float("nan"), False
         if kappa is not None and abs(new - kappa) <= 1e-10 * abs(new):
             kappa = new
             break
         kappa = new
-    if not np.isfinite(kappa) or kappa <= 0:
-        return float("nan"), False
     w_ref = X[np.nonzero(x <= min(window / kappa, MAX_WINDOW))[0]].max(initial=0.0)
     resolved = int(np.count_nonzero(vertices <= w_ref)) >= min_nodes
     return float(kappa), resolved

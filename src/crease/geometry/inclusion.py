@@ -5,7 +5,8 @@ the axis at height c, with H = 1 + c + R so that the top of the inclusion lies a
 the free surface. Boundary names: ``top`` (free surface), ``axis`` (symmetry line), ``bottom`` and
 ``wall`` (bonded), ``inclusion`` (the cavity wall). The mesh is graded towards the tip, the point
 (0, H) where the furrow forms: element size ``tip_size`` there, ``surface_size`` along the top within
-``refine_width`` of the axis, and netgen's grading in between.
+``refine_width`` of the axis, and netgen's grading in between; and towards the foot of the inclusion
+on the bottom (a stress singularity) with ``corner_size``.
 """
 
 from __future__ import annotations
@@ -77,6 +78,7 @@ def inclusion_mesh(
     surface_size: float = 0.02,
     refine_width: float = 0.5,
     inclusion_size: float | None = None,
+    corner_size: float | None = None,
     max_size: float | None = None,
     grading: float = 0.25,
     order: int = 2,
@@ -100,6 +102,12 @@ def inclusion_mesh(
         elif edge.name == "inclusion":
             edge.maxh = inclusion_size
     shape.vertices.Nearest((0.0, h, 0.0)).maxh = tip_size
+    if c < r and corner_size is not None:
+        # The foot of the inclusion on the bonded bottom is a corner with singular stresses. Grading
+        # towards it is optional: under suction the elements at the foot invert, and the finer they
+        # are the earlier (docs/furrow.md), so by default the foot keeps the wall's element size.
+        foot = math.sqrt(r * r - c * c)
+        shape.vertices.Nearest((foot, 0.0, 0.0)).maxh = corner_size
     if max_size is None:
         max_size = min(0.5, 0.25 * h)
     geo = occ.OCCGeometry(shape, dim=2)
