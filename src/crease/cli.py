@@ -20,6 +20,7 @@ def _root() -> None:
 # (module, attribute, sub-command name); a missing module is skipped so that partial installs still run.
 _SUBAPPS = [
     ("crease.furrow_cli", "app", None),
+    ("crease.fold_cli", "app", None),
     ("crease.theory.cli", "app", "theory"),
     ("crease.experiment.cli", "analyze_app", "analyze"),
     ("crease.experiment.cli", "synth_app", "synth"),
