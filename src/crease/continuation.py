@@ -47,6 +47,8 @@ MIN_FOOT_DET_F = 0.2
 #: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
 #: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
 #: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
+#: stop reasons that are located by refining the step (the others end the run where they occur)
+EVENTS = ("wall_instability", "surface_folding")
 WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
 
 
@@ -84,7 +86,8 @@ class Deflation:
     """Drives one ``InclusionModel`` from its current state towards ``final_volume``."""
 
     def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
-                 initial_step: float, max_step: float, min_step: float, max_steps: int):
+                 initial_step: float, max_step: float, min_step: float, max_steps: int,
+                 locate_tolerance: float = 1e-3):
         self.model = model
         self.solver = NewtonSolver(model.lagrangian, model.state)
         self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
@@ -94,6 +97,7 @@ class Deflation:
         self.max_step = max_step
         self.min_step = min_step
         self.max_steps = max_steps
+        self.locate_tolerance = locate_tolerance
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
         self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
@@ -226,11 +230,17 @@ class Deflation:
                     return StopInfo("solver_failure", f"{exc} (step size below {self.min_step:g})",
                                     details={"last_volume_fraction": fraction})
                 continue
-            self._prev_vec, self._prev_load = backup.FV().NumPy().copy(), fraction
-            fraction, step = target, step + 1
-            rec = self.observe(step, fraction, report.iterations)
+            rec = self.observe(step + 1, target, report.iterations)
             rec.wall_s = time.perf_counter() - t
             stop = self.check(rec, prev)
+            if stop is not None and stop.reason in EVENTS and self.step_size > self.locate_tolerance:
+                # an instability was crossed within this step: go back and approach it in smaller
+                # steps, so that the stop point is located to ``locate_tolerance`` in V/V0
+                m.state.vec.data = backup
+                self.step_size *= 0.25
+                continue
+            self._prev_vec, self._prev_load = backup.FV().NumPy().copy(), fraction
+            fraction, step = target, step + 1
             if on_step is not None:
                 on_step(rec)
             prev = rec

@@ -1,0 +1,49 @@
+"""``make bench``: run every benchmark and write benchmarks/results.json (atomically).
+
+Each ``benchmarks/bench_*.py`` module has a ``run() -> dict``; a benchmark that fails records its error
+instead of stopping the others.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import platform
+import time
+import traceback
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", type=Path, default=HERE / "results.json")
+    ap.add_argument("--only", nargs="*", help="benchmark module names (e.g. bench_furrow)")
+    args = ap.parse_args()
+
+    from crease.io import versions, write_json_atomic
+
+    results: dict = {"machine": {"cpus": __import__("os").cpu_count(), "platform": platform.platform()},
+                     "versions": versions(), "benchmarks": {}}
+    for path in sorted(HERE.glob("bench_*.py")):
+        if args.only and path.stem not in args.only:
+            continue
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        t = time.perf_counter()
+        try:
+            results["benchmarks"][path.stem] = mod.run()
+        except Exception as exc:  # keep the other benchmarks
+            results["benchmarks"][path.stem] = {"error": f"{type(exc).__name__}: {exc}",
+                                                "traceback": traceback.format_exc()}
+        print(f"{path.stem}: {time.perf_counter() - t:.1f} s", flush=True)
+        write_json_atomic(args.out, results)
+    write_json_atomic(args.out, results)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
