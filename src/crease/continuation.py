@@ -40,9 +40,9 @@ MIN_DET_F = 0.8
 #: surface stretch below which the free surface is taken to have folded at the mesh scale; below
 #: Biot's plane-strain surface-instability stretch 0.544, which a smooth furrow cannot reach
 MIN_SURFACE_STRETCH = 0.5
-#: radius (ell) of the region around the foot of the inclusion excluded from the det F monitor, and
-#: the det F below which an element there counts as inverted
-FOOT_RADIUS = 0.05
+#: radius (in units of R) around the foot of the inclusion: elements with a vertex inside are excluded
+#: from the det F monitor; and the det F below which an element there counts as inverted
+FOOT_RADIUS = 0.06
 MIN_FOOT_DET_F = 0.2
 #: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
 #: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
@@ -105,7 +105,9 @@ class Deflation:
         # distorted at every resolution, so they are monitored apart (``foot_min_det_F``).
         dom = model.domain
         foot = math.sqrt(max(dom.radius**2 - dom.center_height**2, 0.0))
-        near_foot = np.hypot(self._centers[:, 0] - foot, self._centers[:, 1]) < FOOT_RADIUS
+        near_foot = np.array([
+            min(math.hypot(p[0] - foot, p[1]) for p in (model.mesh.vertices[v.nr].point for v in el.vertices))
+            < FOOT_RADIUS * dom.radius for el in model.mesh.Elements(ngs.VOL)])
         self._foot = near_foot if dom.center_height < dom.radius else np.zeros_like(near_foot)
         self._prev_vec: np.ndarray | None = None
         self._prev_load: float | None = None
