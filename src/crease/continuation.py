@@ -11,7 +11,8 @@ ends (DESIGN.md section 5) *before* Newton fails:
                        surface point crosses the symmetry line x = 0, or the tip curvature turns negative)
 ``target_reached``     V/V0 reached ``final_volume``
 ``max_curvature``      kappa * ell reached ``max_curvature``
-``limit_point``        the step size collapsed although Newton converges (the load path turns)
+``loss_of_stability``  the lowest eigenvalue of the constrained Hessian turned negative (crease.stability):
+                       a bifurcation, or a limit point of the volume-controlled path
 ``solver_failure``     Newton failed at the smallest step with no monitor triggered
 ``max_steps``          the step budget ran out
 """
@@ -30,16 +31,18 @@ import ngsolve as ngs
 from crease.errors import ConvergenceError
 from crease.model import InclusionModel
 from crease.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
-from crease.solver import NewtonSolver
+from crease.solver import Border, NewtonSolver
 
 log = logging.getLogger(__name__)
 
 #: the incompressible solution has det F = 1; an element whose mean det F falls below this is so
 #: distorted that the mesh no longer resolves the deformation there (mesh-scale folding)
 MIN_DET_F = 0.8
-#: surface stretch below which the free surface is taken to have folded at the mesh scale; below
-#: Biot's plane-strain surface-instability stretch 0.544, which a smooth furrow cannot reach
-MIN_SURFACE_STRETCH = 0.5
+#: the free surface has folded at the mesh scale where its stretch collapses locally: a segment
+#: compressed to below FOLD_RATIO times the median stretch of its neighbours (a smooth furrow varies
+#: slowly on the sample scale), or below the absolute floor MIN_SURFACE_STRETCH
+FOLD_RATIO = 0.6
+MIN_SURFACE_STRETCH = 0.2
 #: radius (in units of R) around the foot of the inclusion: elements with a vertex inside are excluded
 #: from the det F monitor; and the det F below which an element there counts as inverted
 FOOT_RADIUS = 0.06
@@ -48,7 +51,7 @@ MIN_FOOT_DET_F = 0.2
 #: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
 #: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
 #: stop reasons that are located by refining the step (the others end the run where they occur)
-EVENTS = ("wall_instability", "surface_folding")
+EVENTS = ("wall_instability", "surface_folding", "loss_of_stability")
 WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
 
 
@@ -69,6 +72,7 @@ class StepRecord:
     foot_min_det_F: float
     min_surface_stretch: float
     wall_min_stretch: float
+    min_eigenvalue: float
     surface_x: np.ndarray = field(repr=False)
     surface_y: np.ndarray = field(repr=False)
     wall_s: float = 0.0
@@ -87,7 +91,8 @@ class Deflation:
 
     def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
                  initial_step: float, max_step: float, min_step: float, max_steps: int,
-                 locate_tolerance: float = 1e-3):
+                 locate_tolerance: float = 1e-3, stability_every: int | None = None,
+                 control: str | None = None):
         self.model = model
         self.solver = NewtonSolver(model.lagrangian, model.state)
         self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
@@ -98,6 +103,18 @@ class Deflation:
         self.min_step = min_step
         self.max_steps = max_steps
         self.locate_tolerance = locate_tolerance
+        # the liquid inclusion is followed in the tip deflection d after its first volume step, so that
+        # limit points of the volume (where the volume-controlled furrow would jump) are passed
+        self.control = control or ("deflection" if model.inclusion == "liquid" else "volume")
+        self.mode = "volume"
+        self.border: Border | None = None
+        self.limit_points: list[dict] = []
+        from crease.stability import StabilityAnalysis
+
+        self.stability = StabilityAnalysis(model)
+        # the eigenvalue solve costs about one factorisation: every step on small meshes
+        self.stability_every = stability_every or (1 if model.space.ndof < 30000 else 5)
+        self._mode_location: tuple[float, float] | None = None
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
         self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
@@ -110,6 +127,7 @@ class Deflation:
             < FOOT_RADIUS * dom.radius for el in model.mesh.Elements(ngs.VOL)])
         self._foot = near_foot if dom.center_height < dom.radius else np.zeros_like(near_foot)
         self._prev_vec: np.ndarray | None = None
+        self._prev_vt = 0.0
         self._prev_load: float | None = None
 
     # --- load ---------------------------------------------------------------------------------
@@ -127,13 +145,17 @@ class Deflation:
         x, y = self.sampler.deformed(m.mesh, ux, uy)
         kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.n_vertices_near_tip)
         self._detf.Set(m.det_F())
+        min_eig = float("nan")
+        if step > 0 and step % self.stability_every == 0:
+            report = self.stability()
+            min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
         return StepRecord(
             step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
             d=deflection(y), kappa=kappa, kappa_resolved=resolved, energy=m.energy(),
             newton_iterations=iterations, min_det_F=self._min_det_f(~self._foot),
             foot_min_det_F=self._min_det_f(self._foot),
             min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
-            wall_min_stretch=self.wall_min_stretch(), surface_x=x, surface_y=y,
+            wall_min_stretch=self.wall_min_stretch(), min_eigenvalue=min_eig, surface_x=x, surface_y=y,
         )
 
     def _min_det_f(self, mask: np.ndarray) -> float:
@@ -181,19 +203,32 @@ class Deflation:
                             {"min_det_F": rec.min_det_F, "wall_min_stretch": rec.wall_min_stretch,
                              "wall_crease_threshold": threshold,
                              "wall_min_stretch_at": list(self._wall_min_location())})
+        # Past a minimum of V (deflection control) the volume-constrained Hessian is indefinite by
+        # construction: that is the limit point, recorded in ``limit_points``, not a new instability.
+        turned = self.mode == "deflection" and (
+            bool(self.limit_points) or (prev is not None and rec.volume_fraction > prev.volume_fraction))
+        if rec.min_eigenvalue < 0 and not turned:
+            where = self._mode_location
+            return StopInfo("loss_of_stability", f"the constrained Hessian has a negative eigenvalue "
+                            f"{rec.min_eigenvalue:.3g} mu/ell^2; its mode is largest at X = "
+                            f"({where[0]:.4g}, {where[1]:.4g}) ell", where,
+                            {"min_eigenvalue": rec.min_eigenvalue})
         st = surface_stretch(self.sampler.X, rec.surface_x, rec.surface_y)
-        if st.min() < MIN_SURFACE_STRETCH or rec.surface_x.min() < -1e-9 * max(1.0, abs(rec.surface_x).max()):
-            i = int(np.argmin(st))
+        fold = _surface_fold(st)
+        if fold is not None or rec.surface_x.min() < -1e-9 * max(1.0, abs(rec.surface_x).max()):
+            i = fold if fold is not None else int(np.argmin(rec.surface_x))
             where = (float(self.sampler.X[i]), float(self.model.domain.thickness))
             return StopInfo("surface_folding", f"free surface folds near X = {where[0]:.4g} ell (local "
-                            f"stretch {st.min():.3f}, min x = {rec.surface_x.min():.2e})", where,
+                            f"stretch {st[i]:.3f} against {np.median(st[max(i - 8, 0):i + 9]):.3f} around "
+                            f"it, min x = {rec.surface_x.min():.2e})", where,
                             {"min_surface_stretch": float(st.min())})
         if prev is not None and math.isfinite(prev.kappa) and not (rec.kappa > 0):
             return StopInfo("surface_folding", "tip curvature lost (the tip folds at the mesh scale)",
                             (0.0, self.model.domain.thickness), {"last_kappa": prev.kappa})
         if rec.kappa >= self.max_curvature:
             return StopInfo("max_curvature", f"kappa*ell = {rec.kappa:.4g} reached {self.max_curvature:g}")
-        if rec.volume_fraction <= self.final_volume * (1 + 1e-12):
+        if rec.volume_fraction <= self.final_volume * (1 + 1e-12) or (
+                self.mode == "deflection" and rec.volume_fraction <= self.final_volume + self.locate_tolerance):
             return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
         return None
 
@@ -205,60 +240,174 @@ class Deflation:
         return abs(self.model.domain.thickness - p[1])
 
     # --- the loop -----------------------------------------------------------------------------
+    # --- control: volume (V/V0 decreasing) or tip deflection (d increasing) --------------------
+    def _setup_border(self) -> None:
+        """Deflection control: V_target becomes an unknown, the tip displacement is prescribed."""
+        m = self.model
+        space = m.space
+        mesh = m.mesh
+        tip = min(mesh.vertices, key=lambda v: (v.point[0] ** 2 + (v.point[1] - m.domain.thickness) ** 2))
+        uy_dof = space.Range(1).start + space.components[1].GetDofNrs(tip)[0]
+        p_dof = space.Range(3).start
+        c = np.zeros(space.ndof)
+        c[uy_dof] = 1.0
+        b = np.zeros(space.ndof)
+        b[p_dof] = 1.0  # R_P = V_target - V(u)
+        self.border = Border(parameter=m.v_target, load_gradient=b, constraint=c, target=0.0)
+
+    def _control(self, rec: StepRecord) -> float:
+        return rec.volume_fraction if self.mode == "volume" else rec.d
+
+    def _apply_control(self, target: float) -> None:
+        if self.mode == "volume":
+            self.set_load(target)
+        else:
+            self.border.target = -target  # u_y(tip) = -d
+
+    def _solve(self, step: int):
+        if self.mode == "volume":
+            return self.solver.solve(step=step)
+        return self.solver.solve(step=step, border=self.border)
+
+    def _switch_to_deflection(self, prev: StepRecord, rec: StepRecord) -> None:
+        """After the first volume step: continue in d, with step limits scaled by dd/d(V/V0) there."""
+        scale = (rec.d - prev.d) / (prev.volume_fraction - rec.volume_fraction)
+        self.mode = "deflection"
+        self._scale = scale
+        self.step_size *= scale
+        self._prev_vec = None
+        if self.border is None:
+            self._setup_border()
+
+    @property
+    def _limits(self) -> tuple[float, float, float]:
+        """(max_step, min_step, locate_tolerance) in the current control variable."""
+        k = 1.0 if self.mode == "volume" else self._scale
+        return self.max_step * k, self.min_step * k, self.locate_tolerance * k
+
+    def state(self) -> dict:
+        """Continuation state for a checkpoint."""
+        return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
+                "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points}
+
+    def restore(self, state: dict) -> None:
+        self.mode = state["mode"]
+        self.step_size = state["step_size"]
+        self._scale = state["scale"]
+        self.limit_points = list(state.get("limit_points", []))
+        self.model.v_target.Set(state["v_target"])
+        if self.mode == "deflection" and self.border is None:
+            self._setup_border()
+
+    # --- the loop -----------------------------------------------------------------------------
     def run(self, start_fraction: float, start_step: int, *, prev: StepRecord | None = None,
             on_step: Callable[[StepRecord], None] | None = None) -> StopInfo:
-        fraction, step = start_fraction, start_step
+        step = start_step
         m = self.model
+        if prev is None:
+            prev = self.observe(step, start_fraction, 0)
+        if self.mode == "deflection":
+            self.border.target = -prev.d
         backup = m.state.vec.CreateVector()
         while True:
             if step - start_step >= self.max_steps:
                 return StopInfo("max_steps", f"{self.max_steps} steps taken")
-            target = max(fraction - self.step_size, self.final_volume)
+            max_step, min_step, locate = self._limits
+            current = self._control(prev)
+            if self.mode == "volume":
+                target = max(current - self.step_size, self.final_volume)
+            else:
+                target = current + self.step_size
             backup.data = m.state.vec
-            self._predict(fraction, target)
-            self.set_load(target)
+            vt_backup = float(m.v_target.Get())
+            self._predict(current, target)
+            self._apply_control(target)
             t = time.perf_counter()
             try:
-                report = self.solver.solve(step=step + 1)
+                report = self._solve(step + 1)
             except ConvergenceError as exc:
                 m.state.vec.data = backup
+                m.v_target.Set(vt_backup)
                 self.step_size *= 0.5
                 log.debug("cut back to %g: %s", self.step_size, exc)
-                if self.step_size < self.min_step:
+                if self.step_size < min_step:
                     # Newton fails at ever smaller steps: report what the state looked like
-                    stop = self.check(prev, None) if prev is not None else None
+                    stop = self.check(prev, None)
                     if stop is not None:
                         return stop
-                    return StopInfo("solver_failure", f"{exc} (step size below {self.min_step:g})",
-                                    details={"last_volume_fraction": fraction})
+                    return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
+                                    details={"last_volume_fraction": prev.volume_fraction,
+                                             "control": self.mode})
                 continue
-            rec = self.observe(step + 1, target, report.iterations)
+            fraction = target if self.mode == "volume" else float(m.v_target.Get()) / m.reference_volume
+            rec = self.observe(step + 1, fraction, report.iterations)
             rec.wall_s = time.perf_counter() - t
             stop = self.check(rec, prev)
-            if stop is not None and stop.reason in EVENTS and self.step_size > self.locate_tolerance:
-                # an instability was crossed within this step: go back and approach it in smaller
-                # steps, so that the stop point is located to ``locate_tolerance`` in V/V0
+            events = EVENTS + (("target_reached",) if self.mode == "deflection" else ())
+            if stop is not None and stop.reason in events and self.step_size > locate:
+                # an instability (or the target) was crossed within this step: go back and approach
+                # it in smaller steps, so that it is located to ``locate_tolerance``
                 m.state.vec.data = backup
+                m.v_target.Set(vt_backup)
                 self.step_size *= 0.25
                 continue
-            self._prev_vec, self._prev_load = backup.FV().NumPy().copy(), fraction
-            fraction, step = target, step + 1
+            self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
+            step += 1
+            if self.mode == "deflection" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
+                # V passed a minimum along the branch: under volume control the furrow would jump here
+                self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
+                                          "d_over_ell": prev.d, "kappa_ell": prev.kappa})
+            if stop is not None and stop.reason == "target_reached" and self.mode == "deflection":
+                rec = self._land_on_volume(rec, step) or rec
             if on_step is not None:
                 on_step(rec)
-            prev = rec
             if stop is not None:
                 return stop
+            if self.mode == "volume" and self.control == "deflection":
+                self._switch_to_deflection(prev, rec)
+                max_step = self._limits[0]
+            prev = rec
             if report.iterations <= 4:
-                self.step_size = min(self.step_size * 1.5, self.max_step)
+                self.step_size = min(self.step_size * 1.5, max_step)
             elif report.iterations >= 8:
                 self.step_size *= 0.7
 
+    def _land_on_volume(self, rec: StepRecord, step: int) -> StepRecord | None:
+        """Finish a deflection-controlled run exactly on ``final_volume`` (one volume-controlled solve)."""
+        m = self.model
+        backup = m.state.vec.CreateVector()
+        backup.data = m.state.vec
+        vt = float(m.v_target.Get())
+        m.v_target.Set(self.final_volume * m.reference_volume)
+        try:
+            report = self.solver.solve(step=step)
+        except ConvergenceError:
+            m.state.vec.data = backup
+            m.v_target.Set(vt)
+            return None
+        return self.observe(step, self.final_volume, rec.newton_iterations + report.iterations)
+
     def _predict(self, current: float, target: float) -> None:
-        """Secant predictor: extrapolate the last two converged states linearly in the load."""
+        """Secant predictor: extrapolate the last two converged states linearly in the control."""
         if self._prev_vec is None or self._prev_load is None or self._prev_load == current:
             return
+        w = (target - current) / (current - self._prev_load)
         cur = self.model.state.vec.FV().NumPy()
-        cur += (cur - self._prev_vec) * ((target - current) / (current - self._prev_load))
+        cur += (cur - self._prev_vec) * w
+        if self.mode == "deflection":
+            vt = float(self.model.v_target.Get())
+            self.model.v_target.Set(vt + (vt - self._prev_vt) * w)
+
+
+def _surface_fold(stretch: np.ndarray, half: int = 8) -> int | None:
+    """Index of a sample segment where the surface stretch collapses locally, or None."""
+    if stretch.min() < MIN_SURFACE_STRETCH:
+        return int(np.argmin(stretch))
+    from scipy.ndimage import median_filter
+
+    ref = median_filter(stretch, size=2 * half + 1, mode="nearest")
+    bad = np.nonzero(stretch < FOLD_RATIO * ref)[0]
+    return int(bad[np.argmin(stretch[bad])]) if bad.size else None
 
 
 def _element_center(mesh: ngs.Mesh, el) -> tuple[float, float]:

@@ -62,6 +62,8 @@ def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
         "foot_min_det_F": (col("foot_min_det_F"), "1", "smallest element-mean det F near the inclusion foot"),
         "min_surface_stretch": (col("min_surface_stretch"), "1", "smallest stretch along the free surface"),
         "wall_min_stretch": (col("wall_min_stretch"), "1", "smallest stretch along the inclusion wall"),
+        "min_eigenvalue": (col("min_eigenvalue"), "mu/ell^2",
+                           "lowest eigenvalue of the constrained Hessian (NaN: not computed at this step)"),
         "kappa_resolved": (col("kappa_resolved"), "1", "1 if the tip fit window holds enough mesh nodes"),
         "fold_length": (np.zeros(len(records)), "m", "fold length L (0: furrow, no self-contact)"),
         "converged": (np.ones(len(records)), "1", "1 for a converged equilibrium"),
@@ -86,16 +88,16 @@ class _Checkpoint:
         self.cfg = cfg
         self.ndof = ndof
 
-    def save(self, vec: np.ndarray, records: list, fraction: float, step_size: float) -> None:
+    def save(self, vec: np.ndarray, records: list, fraction: float, continuation: dict) -> None:
         self.dir.mkdir(parents=True, exist_ok=True)
         io._atomic_write(self.dir / "state.npy", lambda p: np.save(open(p, "wb"), vec))
         io.write_dataset_atomic(self.dir / "records.nc", records_to_dataset(records, self.cfg))
         io.write_json_atomic(self.dir / "meta.json", {
             "config": self.cfg.to_dict(), "ndof": self.ndof, "fraction": fraction,
-            "step": records[-1].step, "step_size": step_size})
+            "step": records[-1].step, "continuation": continuation})
 
     def load(self):
-        """(vec, records, fraction, step_size) or None if absent or from another configuration."""
+        """(vec, records, fraction, continuation state) or None if absent or from another configuration."""
         meta_path = self.dir / "meta.json"
         if not meta_path.exists():
             return None
@@ -105,7 +107,7 @@ class _Checkpoint:
             return None
         vec = np.load(self.dir / "state.npy")
         records = _records_from_dataset(io.read_dataset(self.dir / "records.nc"), self.cfg)
-        return vec, records, meta["fraction"], meta["step_size"]
+        return vec, records, meta["fraction"], meta["continuation"]
 
 
 def _records_from_dataset(ds: xr.Dataset, cfg: FurrowConfig) -> list:
@@ -123,6 +125,7 @@ def _records_from_dataset(ds: xr.Dataset, cfg: FurrowConfig) -> list:
             newton_iterations=int(g("newton_iterations")), min_det_F=g("min_det_F"),
             foot_min_det_F=g("foot_min_det_F"),
             min_surface_stretch=g("min_surface_stretch"), wall_min_stretch=g("wall_min_stretch"),
+            min_eigenvalue=g("min_eigenvalue"),
             surface_x=ds["surface_x"].values[i] / ell, surface_y=ds["surface_y"].values[i] / ell,
             wall_s=g("step_wall_s")))
     return out
@@ -161,9 +164,11 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     records: list = []
     fraction, start_step = 1.0, 0
     if resumed is not None:
-        vec, records, fraction, deflation.step_size = resumed
+        vec, records, fraction, cont = resumed
         model.state.vec.FV().NumPy()[:] = vec
-        deflation.set_load(fraction)
+        deflation.restore(cont)
+        if cont["mode"] == "volume":
+            deflation.set_load(fraction)
         start_step = records[-1].step
         log.info("resumed from step %d (V/V0 = %.4g)", start_step, fraction)
     else:
@@ -178,7 +183,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
 
     def step_done(rec):
         records.append(rec)
-        ckpt.save(model.state.vec.FV().NumPy(), records, rec.volume_fraction, deflation.step_size)
+        ckpt.save(model.state.vec.FV().NumPy(), records, rec.volume_fraction, deflation.state())
         if rec.step % snapshot_every == 0:
             vtk.write(rec.step)
         if bar:
@@ -208,6 +213,8 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         "stop_where_ell": list(stop.where) if stop.where else None,
         "stop_details": stop.details,
         "steps": len(records) - 1,
+        "control": deflation.control,
+        "limit_points": deflation.limit_points,
         "final": {"volume_fraction": last.volume_fraction, "d_over_ell": last.d, "kappa_ell": last.kappa,
                   "pressure_over_mu": last.pressure},
         "fits": fits,

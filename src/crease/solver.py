@@ -47,8 +47,32 @@ def _free_norm(vec, free) -> float:
     return math.sqrt(ngs.InnerProduct(tmp, tmp))
 
 
+@dataclass
+class Border:
+    """One extra unknown lambda and one extra equation g(x) = 0 (a bordered Newton system).
+
+    Used for continuation in a quantity other than the load: lambda is the load parameter (an
+    ``ngs.Parameter``), ``load_gradient`` = dR/dlambda (a vector over the DOFs), and the constraint is
+    linear, g(x) = c . x - target (e.g. the tip displacement prescribed).
+    """
+
+    parameter: ngs.Parameter
+    load_gradient: "object"  # numpy array, dR/dlambda
+    constraint: "object"  # numpy array c
+    target: float
+
+    def residual(self, x) -> float:
+        return float(self.constraint @ x - self.target)
+
+
 class NewtonSolver:
-    """Solve ``a.Apply(x) = 0`` for the free DOFs of ``x`` (a GridFunction), fixed ones held."""
+    """Solve ``a.Apply(x) = 0`` for the free DOFs of ``x`` (a GridFunction), fixed ones held.
+
+    With a ``border`` the load parameter is an unknown too and the border's equation is added; the
+    bordered system is solved by block elimination with the one factorisation of the tangent
+    (Keller's bordering), which stays well posed where the tangent itself is singular (a limit point
+    of the load).
+    """
 
     def __init__(self, form: ngs.BilinearForm, state: ngs.GridFunction, options: NewtonOptions | None = None):
         self.form = form
@@ -70,13 +94,19 @@ class NewtonSolver:
         self.timing["residual"] += time.perf_counter() - t
         return _free_norm(self._res, self._free)
 
-    def solve(self, *, step: int | None = None, monitor=None) -> NewtonReport:
+    def _merit(self, border: Border | None) -> float:
+        r = self.residual_norm()
+        if border is None:
+            return r
+        return math.hypot(r, border.residual(self.state.vec.FV().NumPy()))
+
+    def solve(self, *, step: int | None = None, monitor=None, border: Border | None = None) -> NewtonReport:
         """Newton iterations from the current state; raises ``ConvergenceError`` on failure.
 
         ``monitor(state)`` may raise to abort (e.g. when an element inverts during the iterations).
         """
         opt = self.options
-        r0 = self.residual_norm()
+        r0 = self._merit(border)
         tol = max(opt.atol, opt.rtol * r0)
         r = r0
         report = NewtonReport(iterations=0, residual=r0)
@@ -99,16 +129,36 @@ class NewtonSolver:
                 inv = self._factorise()
                 self._du.data = inv * self._res
                 self.timing["factorisation"] += time.perf_counter() - t
+            dlam = 0.0
+            lam0 = 0.0
+            if border is not None:
+                # K dx + b dlam = -R, c.dx = -g  ->  dx = -(z1 + dlam z2), z1 = K^-1 R, z2 = K^-1 b
+                bvec = self._res.CreateVector()
+                bvec.FV().NumPy()[:] = border.load_gradient
+                z2 = self._res.CreateVector()
+                t = time.perf_counter()
+                z2.data = inv * bvec
+                self.timing["factorisation"] += time.perf_counter() - t
+                c = border.constraint
+                g = border.residual(self.state.vec.FV().NumPy())
+                z1n, z2n = self._du.FV().NumPy(), z2.FV().NumPy()
+                dlam = (g - c @ z1n) / (c @ z2n)
+                self._du.data += dlam * z2  # the step is -(z1 + dlam z2), applied below as -alpha du
+                lam0 = border.parameter.Get()
             self._trial.data = self.state.vec
             alpha = 1.0
             while True:
                 self.state.vec.data = self._trial - alpha * self._du
-                r_new = self.residual_norm()
+                if border is not None:
+                    border.parameter.Set(lam0 + alpha * dlam)
+                r_new = self._merit(border)
                 if math.isfinite(r_new) and r_new < (1 - 1e-4 * alpha) * r:
                     break
                 alpha *= 0.5
                 if alpha < opt.min_damping:
                     self.state.vec.data = self._trial
+                    if border is not None:
+                        border.parameter.Set(lam0)
                     raise ConvergenceError(
                         f"step {step}: Newton line search failed at iteration {it} "
                         f"(residual {r:.3e}, no decrease down to damping {opt.min_damping})",

@@ -1,0 +1,81 @@
+"""Stability of an equilibrium: the lowest eigenvalues of the constrained Hessian.
+
+At a solved state the tangent of the Lagrangian is the saddle-point matrix [[K, B^T], [B, 0]]
+(displacements; solid-pressure and inclusion-pressure multipliers). The equilibrium is stable when K
+is positive definite on the null space of the constraints B (incompressibility, volume). Those
+constrained eigenvalues are the finite eigenvalues of the pencil
+
+    [[K, B^T], [B, 0]] x = omega [[M, 0], [0, 0]] x,
+
+with M the L2 mass of the displacements; the multipliers carry no mass, so their eigenvalues are
+infinite and shift-invert about omega = 0 (scipy ``eigsh``) finds only the constrained ones. omega
+has units of mu / ell^2; it crosses zero where the branch loses stability (a bifurcation, or a limit
+point of the volume-controlled path).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import ngsolve as ngs
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    eigenvalues: np.ndarray  # lowest constrained eigenvalues, ascending (mu / ell^2)
+    mode_location: tuple[float, float]  # reference point of the largest displacement of the lowest mode
+
+    @property
+    def stable(self) -> bool:
+        return bool(self.eigenvalues[0] > 0)
+
+
+def _scipy(mat) -> sp.csc_matrix:
+    rows, cols, vals = mat.COO()
+    n = mat.height
+    return sp.csc_matrix((np.asarray(vals), (np.asarray(rows), np.asarray(cols))), shape=(n, n))
+
+
+class StabilityAnalysis:
+    """Lowest eigenvalues of the constrained Hessian of a model's Lagrangian at its current state."""
+
+    def __init__(self, model, n_eigenvalues: int = 3):
+        self.model = model
+        self.k = n_eigenvalues
+        space = model.space
+        u, v = space.TnT()
+        mass = ngs.BilinearForm(space)
+        mass += (u[0] * v[0] + u[1] * v[1]) * ngs.dx
+        mass.Assemble()
+        self.free = np.nonzero(np.array(list(space.FreeDofs()), dtype=bool))[0]
+        self.mass = _scipy(mass.mat)[self.free][:, self.free]
+        # reference positions of the x-displacement DOFs, to locate a mode
+        self._ux_range = space.Range(0)
+        vx = space.components[0]
+        self._vx_points = np.full((vx.ndof, 2), np.nan)
+        mesh = model.mesh
+        for el in vx.Elements(ngs.VOL):
+            pts = np.array([mesh.vertices[vv.nr].point for vv in el.vertices])
+            for dof in el.dofs:
+                self._vx_points[dof] = pts.mean(axis=0)
+        for vtx in mesh.vertices:
+            for dof in vx.GetDofNrs(vtx):
+                self._vx_points[dof] = vtx.point
+
+    def __call__(self) -> StabilityReport:
+        m = self.model
+        m.lagrangian.AssembleLinearization(m.state.vec)
+        K = _scipy(m.lagrangian.mat)[self.free][:, self.free]
+        # shift slightly below zero so that a singular (marginal) state is not the shift itself
+        vals, vecs = sla.eigsh(K, k=self.k, M=self.mass, sigma=-1e-6, which="LM")
+        order = np.argsort(vals)
+        vals, vecs = vals[order], vecs[:, order]
+        full = np.zeros(m.space.ndof)
+        full[self.free] = vecs[:, 0]
+        ux = full[self._ux_range.start:self._ux_range.stop]
+        i = int(np.nanargmax(np.abs(ux)))
+        where = tuple(float(c) for c in self._vx_points[i])
+        return StabilityReport(eigenvalues=vals, mode_location=where)
