@@ -56,7 +56,8 @@ class ContactMetrics:
 
     ``max_penetration``: largest ``-g`` over vertices, midpoints and edge interiors (0 if none);
     ``max_tension``: largest tensile traction ``-t_h`` at active nodes (0 if none);
-    ``complementarity``: ``max_i |min(g_i / length_scale, t_i / mu)|`` over all contact nodes;
+    ``complementarity``: ``max_i |min(g_i / length_scale, t_i / mu)|`` over all contact nodes, with
+    ``t_i`` the multiplier (traction) of node i if its DOF is held by the active set and 0 otherwise;
     ``contact_work``: ``int t_h g ds`` (zero for exact complementarity); ``active_vertices``: number.
     """
 
@@ -130,16 +131,29 @@ class ContactSurface:
         self.mid_X = 0.5 * (self.vertex_X[ea] + self.vertex_X[eb])
         self.mid_Y = 0.5 * (self.vertex_Y[ea] + self.vertex_Y[eb])
         self.edge_length = np.hypot(self.vertex_X[eb] - self.vertex_X[ea], self.vertex_Y[eb] - self.vertex_Y[ea])
-        self.active = np.zeros(self.vertex_nrs.size, dtype=bool)
+        self._active_edges = np.zeros(len(edges), dtype=bool)
         self._mass = None
 
     # --- the active set ------------------------------------------------------------------------
     @property
     def active_edges(self) -> np.ndarray:
-        return self.active[self.edge_vertices[:, 0]] & self.active[self.edge_vertices[:, 1]]
+        return self._active_edges
+
+    @property
+    def active(self) -> np.ndarray:
+        """Active vertices: the end points of active edges."""
+        v = np.zeros(self.vertex_X.size, dtype=bool)
+        v[self.edge_vertices[self._active_edges].ravel()] = True
+        return v
+
+    @active.setter
+    def active(self, mask) -> None:
+        self.set_active(mask)
 
     def set_active(self, mask) -> None:
-        self.active = np.asarray(mask, dtype=bool).copy()
+        """Activate the edges whose two vertices are in the vertex ``mask``."""
+        mask = np.asarray(mask, dtype=bool)
+        self._active_edges = mask[self.edge_vertices[:, 0]] & mask[self.edge_vertices[:, 1]]
 
     def fixed_dofs(self) -> np.ndarray:
         """Global DOF numbers held by the active set (active vertices, bubbles of active edges)."""
@@ -235,9 +249,14 @@ class ContactSurface:
         gv, gm, gmin = self.gaps(vec)
         tv, tm = self.nodal_tractions(residual)
         ae = self.active_edges
+        active = self.active
         pen = max(0.0, float(-min(gv.min(), gm.min(), gmin.min())))
-        t_act = np.concatenate([tv[self.active], tm[ae]])
+        t_act = np.concatenate([tv[active], tm[ae]])
         tension = max(0.0, float(-t_act.min())) if t_act.size else 0.0
+        # the multiplier lives on the fixed DOFs only: at a free node it is zero (its trace-space value on
+        # the edge next to the end of the contact zone is a property of the representation, not a force)
+        tv = np.where(active, tv, 0.0)
+        tm = np.where(ae, tm, 0.0)
         g_all = np.concatenate([gv, gm]) / length_scale
         t_all = np.concatenate([tv, tm]) / self.mu
         comp = float(np.max(np.abs(np.minimum(g_all, t_all))))
@@ -245,23 +264,29 @@ class ContactSurface:
         ea, eb = self.edge_vertices[:, 0], self.edge_vertices[:, 1]
         work = float(np.sum(self.edge_length / 6.0 * (tv[ea] * gv[ea] + 4 * tm * gm + tv[eb] * gv[eb])))
         return ContactMetrics(max_penetration=pen, max_tension=tension, complementarity=comp,
-                              contact_work=work, active_vertices=int(self.active.sum()))
+                              contact_work=work, active_vertices=int(active.sum()))
 
     def update_active_set(self, vec: np.ndarray, residual: np.ndarray, *, gap_tol: float = 0.0,
                           traction_tol: float = 0.0) -> bool:
-        """One primal-dual active-set update; returns True if the set changed."""
+        """One primal-dual active-set update on the edges; returns True if the set changed.
+
+        An inactive edge with a negative gap anywhere along it (vertices, midpoint, interior minimum)
+        is activated; an active edge whose mean traction ``int_e t_h ds / |e|`` is tensile is released.
+        Edge means, not nodal values, decide the release: the consistent traction of P2 oscillates
+        between vertex and midpoint next to the end of a contact zone (its vertex value can be negative
+        where the traction is compressive on average), and a vertex-based release chattered in the
+        tilted-push test (docs/crease.md).
+        """
         gv, gm, gmin = self.gaps(vec)
-        tv, _ = self.nodal_tractions(residual)
-        new = self.active.copy()
-        new[(~self.active) & (gv < -gap_tol)] = True
+        tv, tm = self.nodal_tractions(residual)
         ea, eb = self.edge_vertices[:, 0], self.edge_vertices[:, 1]
-        bad = (~self.active_edges) & (np.minimum(gm, gmin) < -gap_tol)
-        new[ea[bad]] = True
-        new[eb[bad]] = True
-        release = self.active & (tv < -traction_tol)
-        new[release] = False
-        changed = bool(np.any(new != self.active))
-        self.active = new
+        act = self._active_edges
+        new = act.copy()
+        new[(~act) & (np.minimum(gm, gmin) < -gap_tol)] = True
+        mean_t = (tv[ea] + 4.0 * tm + tv[eb]) / 6.0
+        new[act & (mean_t < -traction_tol)] = False
+        changed = bool(np.any(new != act))
+        self._active_edges = new
         return changed
 
 
@@ -326,7 +351,7 @@ class ConstrainedNewton(NewtonSolver):
             try:
                 if np.any(delta != 0.0):
                     self.predict(delta)
-                log.debug("fraction %.4g -> %.4g", done, to); rep = self.solve(step=step); log.debug("ok %d its", rep.iterations)
+                rep = self.solve(step=step)
                 total += rep.iterations
                 done = to
                 last_good = vec.copy()
