@@ -19,10 +19,13 @@ PRESETS: dict[str, dict[str, Any]] = {
     "fig2": dict(geometry="axisym", radius=2.1, gap=2.4, modulus=1000.0),
     # Paper Fig. 2, the 2D version of the experiment.
     "fig2-plane": dict(geometry="plane", radius=2.1, gap=2.4, modulus=1000.0),
-    # The sharpening test: a wide plane-strain inclusion (R/ell = 3) whose thin gel cover is pulled in
-    # strongly; fine tip mesh, small surface tension as the regulariser of the tip.
+    # The sharpening case: a wide plane-strain inclusion (R/ell = 3) whose thin gel cover is pulled in
+    # strongly; surface tension gamma/(mu ell) = 0.002 regularises the tip (the surface band is meshed
+    # at that length), wall tension 0.04 N/m (water/PDMS) the inclusion wall. Measured: kappa*ell grows
+    # to 22 at d/ell = 2.454, where the furrow loses stability (docs/furrow.md).
     "sharpening": dict(geometry="plane", radius=7.2, gap=2.4, modulus=1000.0, surface_tension=0.0048,
-                       tip_size=2e-5, surface_size=0.002, final_volume=0.5, max_curvature=200.0),
+                       wall_tension=0.04, tip_size=2e-5, surface_size=0.002, refine_width=1.0,
+                       final_volume=0.1, max_curvature=200.0),
 }
 
 

@@ -115,6 +115,7 @@ class Deflation:
         # the eigenvalue solve costs about one factorisation: every step on small meshes
         self.stability_every = stability_every or (1 if model.space.ndof < 30000 else 5)
         self._mode_location: tuple[float, float] | None = None
+        self._eig_max = 0.0
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
         self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
@@ -149,6 +150,7 @@ class Deflation:
         if step > 0 and step % self.stability_every == 0:
             report = self.stability()
             min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
+            self._eig_max = max(self._eig_max, min_eig)
         return StepRecord(
             step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
             d=deflection(y), kappa=kappa, kappa_resolved=resolved, energy=m.energy(),
@@ -335,6 +337,14 @@ class Deflation:
                     stop = self.check(prev, None)
                     if stop is not None:
                         return stop
+                    if self._eig_max > 0 and prev.min_eigenvalue < 0.1 * self._eig_max:
+                        where = self._mode_location
+                        return StopInfo("loss_of_stability", f"Newton stalls where the lowest eigenvalue "
+                                        f"of the constrained Hessian has fallen to {prev.min_eigenvalue:.3g} "
+                                        f"(from {self._eig_max:.3g}) mu/ell^2: the branch reaches a "
+                                        f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
+                                        f"{where[1]:.4g}) ell", where,
+                                        {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
                     return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
                                     details={"last_volume_fraction": prev.volume_fraction,
                                              "control": self.mode})

@@ -201,8 +201,9 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
             bar.stop()
     vtk.write(records[-1].step, final=True)
 
-    ds = records_to_dataset(records, cfg)
-    io.write_dataset_atomic(rd.branch, ds)
+    io.write_dataset_atomic(rd.branch, records_to_dataset(records, cfg))
+    # fits and figures are made from the saved branch, as any later analysis would make them
+    ds = io.read_dataset(rd.branch)
     fits = _fits(ds)
     wall = time.perf_counter() - t_start
     last = records[-1]
@@ -227,11 +228,8 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         "resumed_from_step": start_step if resumed is not None else None,
         "versions": io.versions(),
     }
-    # figures come from the saved files only; the summary is written last
-    io.write_json_atomic(rd.path / ".fits.json", {"fits": fits})
     _figures(rd, ds, fits)
-    (rd.path / ".fits.json").unlink(missing_ok=True)
-    io.write_json_atomic(rd.summary, summary)
+    io.write_json_atomic(rd.summary, summary)  # last: its presence marks a finished run
     if rd.checkpoint.exists():
         import shutil
 

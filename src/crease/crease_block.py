@@ -1,0 +1,429 @@
+r"""The compressed block with an equilibrium crease (paper Fig. 4): model, solver, branch, run directory.
+
+Physics (units: the block size H for lengths, mu for stresses). A block ``H`` wide and ``H`` deep, in
+plane strain, compressed horizontally to the stretch ``lambda`` by frictionless side walls on a
+frictionless bottom. Without a crease the state is homogeneous, ``x = lambda X, y = Y/lambda``, with
+energy ``E_0 = (mu/2)(lambda^2 + lambda^-2 - 2) H^2`` (whole block). With a crease at ``x = 0``, the
+surface segment T-C lies on the symmetry line (self-contact, frictionless); ``Delta E = E - E_0`` at the
+same ``lambda`` is reported in ``mu H^2``, whole body (both halves).
+
+Formulation (docs/crease.md). The *reference* fold length ``X_C`` (the surface segment ``0 <= X <= X_C``
+that is in contact) is prescribed, so that the mesh is graded towards C where C actually is, and the
+compression ``lambda`` is the unknown: the contact on T-C is bilateral (``x = 0`` at every node of the
+segment, frictionless) and one extra equation fixes ``lambda``: the normal contact traction at C
+vanishes, ``t_h(C) = 0``. A bilateral contact that ends at a point has a square-root singular traction
+``K s^{-1/2}`` there (a punch edge, K of either sign); the equilibrium crease is the one with ``K = 0``
+(Signorini: ``K > 0`` means penetration beyond C, ``K < 0`` a tensile contact traction), which leaves
+the regular ``s^{1/2}`` traction and the ``s^{3/2}`` gap of the cusp. The resulting state is checked a
+posteriori as a Signorini solution: the traction on T-C non-negative, no penetration beyond C
+(``crease.contact``). The extra equation is solved together with the equilibrium by a bordered Newton
+method (Schur complement of the scalar unknown).
+
+A prescribed ``lambda`` (``--stretch``) is reached by a secant iteration on ``X_C^2`` (nearly linear in
+``lambda`` near the vanishing point), each iterate a solve at prescribed ``X_C``. States are carried
+from one ``X_C`` (and mesh) to the next by the self-similarity of the crease: ``x_new(X) = s x_old(X/s)``
+with ``s = X_C,new / X_C,old``, exact for the homogeneous far field and for the scale-free fold.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import ngsolve as ngs
+
+from crease.contact import ConstrainedNewton, ContactMetrics, ContactSurface
+from crease.errors import ConvergenceError
+from crease.geometry.block import BlockDomain, block_mesh
+from crease.materials import NeoHookean
+from crease.model import bulk_lagrangian_density
+from crease.solver import NewtonOptions
+
+log = logging.getLogger(__name__)
+
+
+def homogeneous_energy(stretch: float, area: float, mu: float = 1.0) -> float:
+    """Energy of the homogeneously compressed block, ``(mu/2)(lambda^2 + lambda^-2 - 2) * area``."""
+    return 0.5 * mu * (stretch**2 + stretch**-2 - 2.0) * area
+
+
+@dataclass
+class MeshOptions:
+    """Mesh grading, sizes in units of the reference fold length X_C (``max_size`` in H)."""
+
+    tip_size: float = 1e-3
+    cusp_size: float = 1e-6
+    fold_size: float = 0.05
+    surface_band: float = 1.0
+    max_size: float = 0.1
+    grading: float = 0.25
+
+
+class CreaseModel:
+    """Spaces, Lagrangian, contact surface and the two solvers for one mesh of the creased block."""
+
+    def __init__(self, domain: BlockDomain, mesh_options: MeshOptions | None = None,
+                 material: NeoHookean | None = None, options: NewtonOptions | None = None,
+                 surface_tension: float = 0.0):
+        self.domain = domain
+        self.mesh_options = mesh_options or MeshOptions()
+        self.material = material or NeoHookean()
+        mo = self.mesh_options
+        t = time.perf_counter()
+        self.mesh = block_mesh(domain, tip_size=mo.tip_size, cusp_size=mo.cusp_size, fold_size=mo.fold_size,
+                               surface_band=mo.surface_band, max_size=mo.max_size, grading=mo.grading)
+        self.mesh_time = time.perf_counter() - t
+        mesh = self.mesh
+        self.vx = ngs.H1(mesh, order=2, dirichlet="axis|wall")
+        self.vy = ngs.H1(mesh, order=2, dirichlet="bottom")
+        self.vp = ngs.H1(mesh, order=1)
+        self.space = ngs.FESpace([self.vx, self.vy, self.vp])
+        self.state = ngs.GridFunction(self.space)
+        trial = self.space.TrialFunction()
+        self.lagrangian = ngs.BilinearForm(self.space, symmetric=True)
+        self.lagrangian += ngs.Variation(
+            bulk_lagrangian_density("plane", self.material, trial[0], trial[1], trial[2]) * ngs.dx)
+        # optional surface tension on the free surface beyond C (gamma / (mu H)); a regulariser of the
+        # mesh-scale wrinkling of the compressed surface during seeding, ramped to zero afterwards
+        self.surface_tension = ngs.Parameter(float(surface_tension))
+        t = ngs.specialcf.tangential(2)
+        gx, gy = ngs.grad(trial[0]).Trace(), ngs.grad(trial[1]).Trace()
+        ft = ngs.CF((t[0] + gx * t, t[1] + gy * t))
+        self.lagrangian += ngs.Variation(2.0 * self.surface_tension * ngs.sqrt(ft * ft) * ngs.ds("top"))
+        off_y = self.space.Range(1).start
+        self.contact = ContactSurface(self.vx, "fold|top", offset=0, weight=2.0, mu=self.material.mu)
+        self.contact_y = ContactSurface(self.vy, "fold|top", offset=off_y, weight=2.0)
+        xc = domain.fold_reference_length
+        self.fold_nodes = self.contact.vertex_X <= xc * (1 + 1e-9)
+        self.cusp_vertex = int(np.argmin(np.abs(self.contact.vertex_X - xc)))
+        # u_x on the wall: (lambda - 1) W at the vertex DOFs (bubbles 0)
+        wall, wall_all = set(), set()
+        for el in mesh.Elements(ngs.BND):
+            if el.mat == "wall":
+                wall.update(v.nr for v in el.vertices)
+                wall_all.update(self.vx.GetDofNrs(el))
+        self.wall_dofs = np.array(sorted(self.vx.GetDofNrs(ngs.NodeId(ngs.VERTEX, v))[0] for v in wall), dtype=int)
+        self.wall_bubbles = np.array(sorted(wall_all - set(self.wall_dofs.tolist())), dtype=int)
+        self.options = options or NewtonOptions(atol=1e-12, rtol=1e-11, max_iterations=40, inverse="umfpack")
+        self.newton = ConstrainedNewton(self.lagrangian, self.state, self.options)
+        self.stretch = 1.0
+        self._res = self.state.vec.CreateVector()
+
+    # --- state -----------------------------------------------------------------------------------
+    @property
+    def ndof(self) -> int:
+        return self.space.ndof
+
+    @property
+    def vec(self) -> np.ndarray:
+        return self.state.vec.FV().NumPy()
+
+    def set_stretch(self, stretch: float) -> None:
+        self.stretch = float(stretch)
+        self.vec[self.wall_dofs] = (self.stretch - 1.0) * self.domain.half_width
+        self.vec[self.wall_bubbles] = 0.0
+
+    def set_homogeneous(self, stretch: float) -> None:
+        """The uncreased state: x = lambda X, y = Y / lambda, p = mu / lambda^2 (zero top traction)."""
+        ux, uy, p = self.state.components
+        ux.Set((stretch - 1) * ngs.x)
+        uy.Set((1 / stretch - 1) * ngs.y)
+        p.Set(self.material.mu / stretch**2)
+        self.set_stretch(stretch)
+
+    def residual(self) -> np.ndarray:
+        self.lagrangian.Apply(self.state.vec, self._res)
+        return self._res.FV().NumPy().copy()
+
+    def energy(self) -> float:
+        """Energy of the whole block (mu H^2): the Lagrangian, whose multiplier term vanishes at equilibrium."""
+        return float(self.lagrangian.Energy(self.state.vec))
+
+    def energy_difference(self) -> float:
+        return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material.mu)
+
+    def contact_metrics(self) -> ContactMetrics:
+        return self.contact.metrics(self.vec, self.residual(), self.domain.fold_reference_length)
+
+    # --- the fold as a bilateral contact ---------------------------------------------------------
+    def _fold_fixed(self) -> np.ndarray:
+        self.contact.set_active(self.fold_nodes)
+        return self.contact.fixed_dofs()
+
+    def seed(self, stretch: float = 0.75, steps: int = 10) -> None:
+        """A first creased state: from the homogeneous state at ``stretch``, move the fold surface (both
+        components) along straight lines onto the symmetry line, ``(lambda X, 0) -> (0, y_T + X/sqrt2)``
+        with ``y_T = -X_C/sqrt2``, then release its tangential motion (frictionless contact).
+
+        Why this path (docs/crease.md): pushing only the x-component leaves the corner T at 90 degrees
+        in the limit and Newton stalls; the fold must be seeded at a compression above the creasing
+        threshold (at 0.64 the free surface next to the seed folds at the mesh scale and Newton stalls
+        at f ~ 0.05 of the path).
+        """
+        self.set_homogeneous(stretch)
+        xc = self.domain.fold_reference_length
+        fx = self._fold_fixed()
+        cy = self.contact_y
+        cy.set_active(self.fold_nodes)
+        fy = cy.fixed_dofs()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        y_t = -xc / math.sqrt(2.0)
+        target[cy.vertex_dofs[self.fold_nodes] + cy.offset] = y_t + cy.vertex_X[self.fold_nodes] / math.sqrt(2.0)
+        nfold = int(self.fold_nodes.sum())
+        target[fy[nfold:]] = 0.0
+        fixed = np.concatenate([fx, fy])
+        start, final = self.vec[fixed].copy(), target[fixed].copy()
+        self.newton.set_fixed(fixed)
+        for f in np.linspace(1.0 / steps, 1.0, steps):
+            self.newton.solve_fixed_to(start + f * (final - start), fixed)
+        self.newton.set_fixed(fx)
+        self.newton.solve()
+
+    def solve_fold(self, *, traction_target: float = 0.0, max_iterations: int = 40) -> dict:
+        """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``t_h(C) = traction_target``,
+        the compression ``lambda`` the extra unknown. Returns a report dict; raises ConvergenceError."""
+        fx = self._fold_fixed()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        self.vec[fx] = target[fx]
+        nw = self.newton
+        nw.set_fixed(fx)
+        free = nw._free
+        a = self.contact.traction_functional(self.cusp_vertex)  # t_C = a . R (a local to u_x = global)
+        a_full = np.zeros(self.ndof)
+        a_full[: a.size] = a
+        ew = np.zeros(self.ndof)
+        ew[self.wall_dofs] = self.domain.half_width
+        vec = self.state.vec
+        K = self.lagrangian
+        tmp, out = vec.CreateVector(), vec.CreateVector()
+        scale = self.domain.fold_reference_length
+
+        def merit():
+            r = self.residual()
+            g = float(a_full @ r) - traction_target
+            rf = r.copy()
+            rf[~free] = 0.0
+            return math.hypot(float(np.linalg.norm(rf)), g * scale), rf, g
+
+        m, rf, g = merit()
+        m0 = m
+        tol = max(self.options.atol, self.options.rtol * m0)
+        its = 0
+        t0 = time.perf_counter()
+        while m > tol:
+            its += 1
+            if its > max_iterations:
+                raise ConvergenceError(f"fold solve: no convergence in {max_iterations} iterations (merit {m:.3e})",
+                                       reason="fold solve")
+            K.AssembleLinearization(vec)
+            inv = K.mat.Inverse(nw._free_bits, inverse=self.options.inverse)
+            tmp.FV().NumPy()[:] = rf
+            out.data = inv * tmp
+            A = out.FV().NumPy().copy()
+            tmp.FV().NumPy()[:] = ew
+            out.data = K.mat * tmp
+            kew = out.FV().NumPy().copy()
+            kew_f = kew.copy()
+            kew_f[~free] = 0.0
+            tmp.FV().NumPy()[:] = kew_f
+            out.data = inv * tmp
+            B = out.FV().NumPy().copy()
+            tmp.FV().NumPy()[:] = a_full
+            out.data = K.mat * tmp
+            ka = out.FV().NumPy().copy()
+            denom = float(ka @ (ew - B))
+            dlam = -(g - float(ka @ A)) / denom
+            du = -A - B * dlam + ew * dlam
+            base = self.vec.copy()
+            lam0 = self.stretch
+            alpha = 1.0
+            while True:
+                self.vec[:] = base + alpha * du
+                self.stretch = lam0 + alpha * dlam
+                m_new, rf_new, g_new = merit()
+                if math.isfinite(m_new) and m_new < (1 - 1e-4 * alpha) * m:
+                    break
+                alpha *= 0.5
+                if alpha < self.options.min_damping:
+                    self.vec[:] = base
+                    self.stretch = lam0
+                    raise ConvergenceError(f"fold solve: line search failed at iteration {its} (merit {m:.3e})",
+                                           reason="fold solve")
+            m, rf, g = m_new, rf_new, g_new
+            log.debug("fold newton %d: merit %.3e, lambda %.10f, alpha %g", its, m, self.stretch, alpha)
+        return {"iterations": its, "merit": m, "stretch": self.stretch, "wall_s": time.perf_counter() - t0}
+
+    def solve_fold_ramped(self, steps: int = 4) -> dict:
+        """``solve_fold`` from a state whose C-traction is far from zero: ramp the target to 0."""
+        t_c = self.cusp_traction()
+        rep = {}
+        for k in range(1, steps + 1):
+            rep = self.solve_fold(traction_target=t_c * (1 - k / steps))
+        return rep
+
+    def cusp_traction(self) -> float:
+        self._fold_fixed()
+        tv, _ = self.contact.nodal_tractions(self.residual())
+        return float(tv[self.cusp_vertex])
+
+
+# --- carrying a state to another mesh / fold length -------------------------------------------------
+def _node_points(space, mesh):
+    """Vertex points and edge midpoints of a mesh, with the DOF numbers of ``space`` at them."""
+    verts = np.array([v.point for v in mesh.vertices])
+    vdofs = np.array([space.GetDofNrs(ngs.NodeId(ngs.VERTEX, i))[0] for i in range(mesh.nv)], dtype=int)
+    edges = list(mesh.edges)
+    ev = np.array([[v.nr for v in e.vertices] for e in edges], dtype=int)
+    mids = 0.5 * (verts[ev[:, 0]] + verts[ev[:, 1]])
+    if space.globalorder >= 2:
+        edofs = np.array([space.GetDofNrs(e)[0] for e in edges], dtype=int)
+    else:
+        edofs = np.zeros(0, dtype=int)
+    return verts, vdofs, ev, mids, edofs
+
+
+def transfer_state(old: CreaseModel, new: CreaseModel, scale: float) -> None:
+    """Set ``new``'s state from ``old``'s by the similarity map ``x_new(X) = s x_old(X/s)``, ``s = scale``.
+
+    Points mapped outside the old domain are continued with the homogeneous far field
+    ``diag(lambda, 1/lambda)``. The pressure is carried unchanged, ``p_new(X) = p_old(X/s)``.
+    """
+    s = float(scale)
+    d = old.domain
+    lam = old.stretch
+    ux_o, uy_o, p_o = old.state.components
+
+    def phi(P):
+        Q = P / s
+        Qc = np.column_stack([np.clip(Q[:, 0], 0.0, d.half_width), np.clip(Q[:, 1], -d.depth, 0.0)])
+        mp = old.mesh(Qc[:, 0], Qc[:, 1])
+        ux = np.array(ux_o(mp)).ravel()
+        uy = np.array(uy_o(mp)).ravel()
+        pp = np.array(p_o(mp)).ravel()
+        x = Qc[:, 0] + ux + lam * (Q[:, 0] - Qc[:, 0])
+        y = Qc[:, 1] + uy + (Q[:, 1] - Qc[:, 1]) / lam
+        return s * x - P[:, 0], s * y - P[:, 1], pp
+
+    vec = new.vec
+    verts, vdofs, ev, mids, edofs = _node_points(new.vx, new.mesh)
+    uxv, uyv, pv = phi(verts)
+    uxm, uym, _ = phi(mids)
+    off_y, off_p = new.space.Range(1).start, new.space.Range(2).start
+    _, vdofs_y, _, _, edofs_y = _node_points(new.vy, new.mesh)
+    _, vdofs_p, _, _, _ = _node_points(new.vp, new.mesh)
+    vec[vdofs] = uxv
+    vec[edofs] = 8.0 * (0.5 * (uxv[ev[:, 0]] + uxv[ev[:, 1]]) - uxm)
+    vec[off_y + vdofs_y] = uyv
+    vec[off_y + edofs_y] = 8.0 * (0.5 * (uyv[ev[:, 0]] + uyv[ev[:, 1]]) - uym)
+    vec[off_p + vdofs_p] = pv
+    new.set_stretch(lam)
+    # the bottom keeps u_y = 0 exactly
+    bottom = set()
+    for el in new.mesh.Elements(ngs.BND):
+        if el.mat == "bottom":
+            bottom.update(new.vy.GetDofNrs(el))
+    vec[off_y + np.array(sorted(bottom), dtype=int)] = 0.0
+    axis = set()
+    for el in new.mesh.Elements(ngs.BND):
+        if el.mat == "axis":
+            axis.update(new.vx.GetDofNrs(el))
+    vec[np.array(sorted(axis), dtype=int)] = 0.0
+
+
+# --- the job: configuration, run directory ------------------------------------------------------------
+@dataclass(frozen=True, kw_only=True)
+class CreaseConfig:
+    """Inputs of ``crease fold`` (lengths in units of H, the block size; stresses in mu).
+
+    Exactly one of ``stretch`` (the compression lambda, in (0, 1]), ``fold_length`` (L/H in (0, 0.1]) or
+    ``stretch_range`` ((start, stop, n), a sweep along the crease branch) is given; ``fold_length`` is
+    the default (H/320, the paper's Fig. 4).
+    """
+
+    stretch: float | None = None
+    fold_length: float | None = None
+    stretch_range: tuple[float, float, int] | None = None
+    tip_size: float = 1e-3  # element size at T, units of the reference fold length X_C
+    cusp_size: float = 1e-6  # element size at C, units of X_C
+    seed_stretch: float = 0.75
+
+    def validate(self) -> None:
+        from crease.errors import ConfigError
+
+        given = [k for k in ("stretch", "fold_length", "stretch_range") if getattr(self, k) is not None]
+        if len(given) > 1:
+            raise ConfigError(f"give only one of --stretch, --fold-length, --stretch-range (got {', '.join(given)})")
+
+        def stretch_ok(v, name):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 < v <= 1.0):
+                raise ConfigError(f"{name} must be in (0, 1] (got {v})")
+
+        if self.stretch is not None:
+            stretch_ok(self.stretch, "--stretch")
+        if self.fold_length is not None:
+            v = self.fold_length
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 < v <= 0.1):
+                raise ConfigError(f"--fold-length must be in (0, 0.1] (units of H, at most H/10) (got {v})")
+        if self.stretch_range is not None:
+            a, b, n = self.stretch_range
+            stretch_ok(a, "--stretch-range START")
+            stretch_ok(b, "--stretch-range STOP")
+            if not (isinstance(n, int) and n >= 2):
+                raise ConfigError(f"--stretch-range N must be an integer >= 2 (got {n})")
+        for name, v, lo, hi in (("--tip-size", self.tip_size, 1e-6, 0.1), ("--cusp-size", self.cusp_size, 1e-9, 0.1)):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo <= v <= hi):
+                raise ConfigError(f"{name} must be in [{lo:g}, {hi:g}] (units of the reference fold length) (got {v})")
+
+    def to_dict(self) -> dict:
+        from dataclasses import asdict
+
+        d = asdict(self)
+        if d["stretch_range"] is not None:
+            d["stretch_range"] = list(d["stretch_range"])
+        return d
+
+
+def run_fold(config: CreaseConfig, out, *, threads: int = 2) -> dict:
+    """Run the compressed-block crease job into the run directory ``out``; returns the summary.
+
+    Status (docs/crease.md): the seeding of the fold and the bilateral-fold equilibria work; the
+    solve for the compression at which the traction at C vanishes does not converge yet, so this job
+    writes ``config.toml`` and raises ``ConvergenceError`` (no ``summary.json``: an unfinished run).
+    """
+    from crease import io
+
+    config.validate()
+    rd = io.RunDirectory.prepare(out)
+    ngs.SetNumThreads(threads)
+    io.write_toml_atomic(rd.config, config.to_dict())
+    L = config.fold_length if config.fold_length is not None else 1.0 / 320.0
+    xc = L * math.sqrt(2.0) * 0.97  # fold stretch ~ 1/sqrt2 (measured L/X_C = 0.67-0.73)
+    model = CreaseModel(BlockDomain(fold_reference_length=xc),
+                        MeshOptions(tip_size=config.tip_size, cusp_size=max(config.cusp_size, 1e-2)))
+    t0 = time.perf_counter()
+    model.seed(config.seed_stretch)
+    model.solve_fold_ramped()
+    # (reached only once the fold solve converges; see docs/crease.md, "What is left")
+    import xarray as xr
+
+    from crease.fold import fold_observables
+
+    ob = fold_observables(model)
+    metrics = model.contact_metrics()
+    units = {"stretch": "1", "fold_length": "H", "energy": "mu H^2", "energy_difference": "mu H^2"}
+    data = {"stretch": [model.stretch], "fold_length": [ob.fold_length], "energy": [model.energy()],
+            "energy_difference": [model.energy_difference()]}
+    ds = xr.Dataset({k: ("step", v, {"units": units[k]}) for k, v in data.items()}, coords={"step": [0]})
+    ds.attrs.update(kind="fold", geometry="plane")
+    io.write_dataset_atomic(rd.branch, ds)
+    summary = {"kind": "fold", "contact": {"max_penetration": metrics.max_penetration,
+                                           "complementarity": metrics.complementarity},
+               "mesh": {"dofs": model.ndof}, "timing": {"wall_s": time.perf_counter() - t0},
+               "versions": io.versions()}
+    io.write_json_atomic(rd.summary, summary)
+    return summary
