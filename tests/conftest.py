@@ -18,3 +18,11 @@ def _ngsolve_threads():
     except ImportError:  # pragma: no cover
         return
     ngs.SetNumThreads(2)
+
+
+@pytest.fixture
+def raise_on_fp_errors():
+    """Floating-point errors raise (for tests that fit or analyse data: no silent NaN)."""
+    old = np.seterr(all="raise")
+    yield
+    np.seterr(**old)

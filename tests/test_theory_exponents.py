@@ -15,11 +15,7 @@ from crease.theory import exponents as ex
 STRETCHES = [0.6, 0.8, 1.0, 1.5, 2.0]
 
 
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    old = np.seterr(all="raise")
-    yield
-    np.seterr(**old)
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

@@ -13,11 +13,7 @@ N_REP = 150
 COVERAGE = (0.57, 0.80)
 
 
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    old = np.seterr(all="raise")
-    yield
-    np.seterr(**old)
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

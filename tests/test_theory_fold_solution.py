@@ -13,11 +13,7 @@ from crease.theory.fold_solution import (
 )
 
 
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    old = np.seterr(all="raise")
-    yield
-    np.seterr(**old)
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

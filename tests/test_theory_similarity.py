@@ -11,11 +11,7 @@ from crease.theory import similarity as sim
 A_VALUES = [0.05, 0.3, 1.0, 2.5, 40.0]
 
 
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    old = np.seterr(all="raise")
-    yield
-    np.seterr(**old)
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

@@ -23,6 +23,7 @@ def furrow(
     gap: Optional[float] = typer.Option(None, help="Gap ell between inclusion top and free surface [mm]."),
     modulus: Optional[float] = typer.Option(None, help="Shear modulus mu [Pa]."),
     surface_tension: Optional[float] = typer.Option(None, help="Surface tension gamma [N/m]."),
+    wall_tension: Optional[float] = typer.Option(None, help="Gel-liquid tension on the inclusion wall [N/m]."),
     half_width: Optional[float] = typer.Option(None, help="Container half-width [mm]."),
     center_height: Optional[float] = typer.Option(None, help="Inclusion centre above the bottom [mm]."),
     tip_size: Optional[float] = typer.Option(None, help="Element size at the tip [units of ell]."),
@@ -42,7 +43,7 @@ def furrow(
     try:
         cfg = FurrowConfig.from_preset(
             preset, geometry=geometry, inclusion=inclusion, radius=radius, gap=gap, modulus=modulus,
-            surface_tension=surface_tension, half_width=half_width, center_height=center_height,
+            surface_tension=surface_tension, wall_tension=wall_tension, half_width=half_width, center_height=center_height,
             tip_size=tip_size, surface_size=surface_size, max_curvature=max_curvature,
             final_volume=final_volume, max_steps=max_steps, max_step=max_step, refine_width=refine_width)
         from crease.furrow import run_furrow
