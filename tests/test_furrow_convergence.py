@@ -27,7 +27,7 @@ def _branch(scale: float, center_height: float):
                           inclusion_size=0.04 * scale, max_size=0.25 * scale, refine_width=0.5)
     model = InclusionModel(mesh=mesh, domain=dom, geometry="plane")
     run = Deflation(model, final_volume=0.8, max_curvature=1e9, initial_step=0.05, max_step=0.05,
-                    min_step=1e-3, max_steps=20)
+                    min_step=1e-3, max_steps=20, stability_every=0)
     recs = [run.observe(0, 1.0, 0)]
     stop = run.run(1.0, 0, prev=recs[0], on_step=recs.append)
     assert stop.reason == "target_reached"

@@ -112,8 +112,10 @@ class Deflation:
         from crease.stability import StabilityAnalysis
 
         self.stability = StabilityAnalysis(model)
-        # the eigenvalue solve costs about one factorisation: every step on small meshes
-        self.stability_every = stability_every or (1 if model.space.ndof < 30000 else 5)
+        # the eigenvalue solve costs about one factorisation: every step on small meshes (0: never)
+        if stability_every is None:
+            stability_every = 1 if model.space.ndof < 30000 else 5
+        self.stability_every = stability_every
         self._mode_location: tuple[float, float] | None = None
         self._eig_max = 0.0
         self._l2 = ngs.L2(model.mesh, order=0)
@@ -147,7 +149,7 @@ class Deflation:
         kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.n_vertices_near_tip)
         self._detf.Set(m.det_F())
         min_eig = float("nan")
-        if step > 0 and step % self.stability_every == 0:
+        if step > 0 and self.stability_every and step % self.stability_every == 0:
             report = self.stability()
             min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
             self._eig_max = max(self._eig_max, min_eig)
