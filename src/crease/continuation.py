@@ -118,6 +118,7 @@ class Deflation:
         self.stability_every = stability_every
         self._mode_location: tuple[float, float] | None = None
         self._eig_max = 0.0
+        self.timing = {"stability": 0.0}
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
         self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
@@ -150,7 +151,9 @@ class Deflation:
         self._detf.Set(m.det_F())
         min_eig = float("nan")
         if step > 0 and self.stability_every and step % self.stability_every == 0:
+            t = time.perf_counter()
             report = self.stability()
+            self.timing["stability"] += time.perf_counter() - t
             min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
             self._eig_max = max(self._eig_max, min_eig)
         return StepRecord(

@@ -181,11 +181,15 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     bar = _progress(progress)
     task = bar.add_task("furrow", total=None) if bar else None
 
+    io_time = [0.0]
+
     def step_done(rec):
         records.append(rec)
+        t = time.perf_counter()
         ckpt.save(model.state.vec.FV().NumPy(), records, rec.volume_fraction, deflation.state())
         if rec.step % snapshot_every == 0:
             vtk.write(rec.step)
+        io_time[0] += time.perf_counter() - t
         if bar:
             bar.update(task, advance=1, description=f"step {rec.step}  V/V0 {rec.volume_fraction:.3f}  "
                        f"d/ell {rec.d:.4f}  kappa*ell {rec.kappa:.4g}")
@@ -201,10 +205,13 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
             bar.stop()
     vtk.write(records[-1].step, final=True)
 
+    t_post = time.perf_counter()
     io.write_dataset_atomic(rd.branch, records_to_dataset(records, cfg))
     # fits and figures are made from the saved branch, as any later analysis would make them
     ds = io.read_dataset(rd.branch)
     fits = _fits(ds)
+    _figures(rd, ds, fits)
+    t_post = time.perf_counter() - t_post
     wall = time.perf_counter() - t_start
     last = records[-1]
     summary = {
@@ -223,12 +230,12 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
                  "tip_size_ell": cfg.tip_size, "surface_size_ell": cfg.surface_size, "order": cfg.order},
         "units": {"length": "ell", "ell_m": cfg.ell, "mu_Pa": cfg.modulus,
                   "gamma_over_mu_ell": cfg.surface_tension_nd},
-        "timing": {"wall_s": wall, "mesh_s": t_mesh, **deflation.solver.timing,
+        "timing": {"wall_s": wall, "mesh_s": t_mesh, **deflation.solver.timing, **deflation.timing,
+                   "checkpoint_vtk_s": io_time[0], "fits_figures_s": t_post,
                    "newton_iterations": int(sum(r.newton_iterations for r in records))},
         "resumed_from_step": start_step if resumed is not None else None,
         "versions": io.versions(),
     }
-    _figures(rd, ds, fits)
     io.write_json_atomic(rd.summary, summary)  # last: its presence marks a finished run
     if rd.checkpoint.exists():
         import shutil

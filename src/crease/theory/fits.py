@@ -333,10 +333,15 @@ def fit_curvature_divergence(d, kappa, ell: float, *, exponent: float | None = N
     err = np.sqrt(np.maximum(np.diag(cov), 0.0))
     ln_kt, dc = result.x[0], result.x[1]
     n = float(result.x[2]) if n_free else float(exponent)
-    k = np.exp(ln_kt) * ell ** (n - 2.0)
+    # a free exponent far from 2 on data that do not diverge can put ln k~ beyond exp's range:
+    # the prefactor is then reported as inf (null in JSON), the exponent tells why
+    with np.errstate(over="ignore"):
+        k = np.exp(ln_kt) * ell ** (n - 2.0)
+        k_tilde = np.exp(ln_kt)
     # ln k = ln k~ + (n - 2) ln ell: with n free the error picks up the covariance with n
     grad = np.array([1.0, 0.0, np.log(ell)]) if n_free else np.array([1.0, 0.0])
-    k_err = k * float(np.sqrt(max(grad @ cov @ grad, 0.0)))
+    with np.errstate(over="ignore", invalid="ignore"):
+        k_err = k * float(np.sqrt(max(grad @ cov @ grad, 0.0)))
     residuals = np.full(d.size, np.nan)
     residuals[np.flatnonzero(valid)] = model_res(result.x, np.ones(delta.size, dtype=bool))
     residuals[~np.isfinite(residuals)] = np.nan
@@ -348,7 +353,7 @@ def fit_curvature_divergence(d, kappa, ell: float, *, exponent: float | None = N
         exponent=n, exponent_err=float(err[2]) if n_free else 0.0,
         residual=float(np.sqrt(np.mean(result.fun**2))), n_points=int(mask.sum()),
         kappa_range=float(np.log10(kin.max() / kin.min())), residuals=residuals, inliers=inliers,
-        k_dimensionless=float(np.exp(ln_kt)), k_dimensionless_err=float(np.exp(ln_kt) * err[0]),
+        k_dimensionless=float(k_tilde), k_dimensionless_err=float(k_tilde * err[0]) if np.isfinite(k_tilde) else np.inf,
     )
 
 
