@@ -147,7 +147,7 @@ class Deflation:
         m = self.model
         ux, uy = m.state.components[0], m.state.components[1]
         x, y = self.sampler.deformed(m.mesh, ux, uy)
-        kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.n_vertices_near_tip)
+        kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.vertex_X)
         self._detf.Set(m.det_F())
         min_eig = float("nan")
         if step > 0 and self.stability_every and step % self.stability_every == 0:

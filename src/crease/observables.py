@@ -38,7 +38,7 @@ class SurfaceSampler:
 
     X: np.ndarray  # reference abscissae (vertices and edge midpoints), increasing from 0
     height: float
-    n_vertices_near_tip: np.ndarray  # X of the vertices, for resolution checks
+    vertex_X: np.ndarray  # reference abscissae of the mesh vertices on the top, for resolution checks
 
     @classmethod
     def for_mesh(cls, mesh: ngs.Mesh, height: float) -> "SurfaceSampler":
@@ -46,7 +46,7 @@ class SurfaceSampler:
         mids = 0.5 * (xv[1:] + xv[:-1])
         quarter = np.concatenate([0.75 * xv[:-1] + 0.25 * xv[1:], 0.25 * xv[:-1] + 0.75 * xv[1:]])
         X = np.unique(np.concatenate([xv, mids, quarter]))
-        return cls(X=X, height=height, n_vertices_near_tip=xv)
+        return cls(X=X, height=height, vertex_X=xv)
 
     def deformed(self, mesh: ngs.Mesh, ux, uy) -> tuple[np.ndarray, np.ndarray]:
         """Deformed surface points (x, y) with y measured from the reference surface level."""
