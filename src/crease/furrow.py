@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Callable
 
@@ -81,23 +81,34 @@ def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
 
 
 class _Checkpoint:
-    """Per-step resume data: the state vector, the records so far, the continuation state."""
+    """Per-step resume data: one small file per finished step, the state vector, and ``meta.json``.
+
+    Each step adds its own record file (the branch is never rewritten, so a long run does not slow
+    down); ``meta.json`` is written last and names the last complete step.
+    """
 
     def __init__(self, rd: io.RunDirectory, cfg: FurrowConfig, ndof: int):
         self.dir = rd.checkpoint
+        self.steps = rd.checkpoint / "steps"
         self.cfg = cfg
         self.ndof = ndof
 
-    def save(self, vec: np.ndarray, records: list, fraction: float, continuation: dict) -> None:
-        self.dir.mkdir(parents=True, exist_ok=True)
+    def add_record(self, rec) -> None:
+        self.steps.mkdir(parents=True, exist_ok=True)
+        fields = {k: np.asarray(v) for k, v in asdict(rec).items()}
+        io._atomic_write(self.steps / f"step{rec.step:06d}.npz", lambda p: np.savez(open(p, "wb"), **fields))
+
+    def save(self, vec: np.ndarray, rec, continuation: dict) -> None:
+        self.add_record(rec)
         io._atomic_write(self.dir / "state.npy", lambda p: np.save(open(p, "wb"), vec))
-        io.write_dataset_atomic(self.dir / "records.nc", records_to_dataset(records, self.cfg))
         io.write_json_atomic(self.dir / "meta.json", {
-            "config": self.cfg.to_dict(), "ndof": self.ndof, "fraction": fraction,
-            "step": records[-1].step, "continuation": continuation})
+            "config": self.cfg.to_dict(), "ndof": self.ndof, "fraction": rec.volume_fraction,
+            "step": rec.step, "continuation": continuation})
 
     def load(self):
         """(vec, records, fraction, continuation state) or None if absent or from another configuration."""
+        from crease.continuation import StepRecord
+
         meta_path = self.dir / "meta.json"
         if not meta_path.exists():
             return None
@@ -105,30 +116,11 @@ class _Checkpoint:
         if meta["config"] != json.loads(json.dumps(io._jsonable(self.cfg.to_dict()))) or meta["ndof"] != self.ndof:
             log.warning("checkpoint in %s is from another configuration: starting afresh", self.dir)
             return None
-        vec = np.load(self.dir / "state.npy")
-        records = _records_from_dataset(io.read_dataset(self.dir / "records.nc"), self.cfg)
-        return vec, records, meta["fraction"], meta["continuation"]
-
-
-def _records_from_dataset(ds: xr.Dataset, cfg: FurrowConfig) -> list:
-    from crease.continuation import StepRecord
-
-    ell, mu = cfg.ell, cfg.modulus
-    vol_dim = 3 if cfg.geometry == "axisym" else 2
-    out = []
-    for i, step in enumerate(ds["step"].values):
-        g = lambda k: float(ds[k].values[i])  # noqa: E731
-        out.append(StepRecord(
-            step=int(step), volume_fraction=g("volume_fraction"), volume=g("volume") / ell**vol_dim,
-            pressure=g("pressure") / mu, d=g("d") / ell, kappa=g("kappa") * ell,
-            kappa_resolved=bool(g("kappa_resolved")), energy=g("energy") / (mu * ell**vol_dim),
-            newton_iterations=int(g("newton_iterations")), min_det_F=g("min_det_F"),
-            foot_min_det_F=g("foot_min_det_F"),
-            min_surface_stretch=g("min_surface_stretch"), wall_min_stretch=g("wall_min_stretch"),
-            min_eigenvalue=g("min_eigenvalue"),
-            surface_x=ds["surface_x"].values[i] / ell, surface_y=ds["surface_y"].values[i] / ell,
-            wall_s=g("step_wall_s")))
-    return out
+        records = []
+        for step in range(meta["step"] + 1):
+            with np.load(self.steps / f"step{step:06d}.npz") as f:
+                records.append(StepRecord(**{k: (f[k] if f[k].ndim else f[k].item()) for k in f.files}))
+        return np.load(self.dir / "state.npy"), records, meta["fraction"], meta["continuation"]
 
 
 def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furrow", *,
@@ -173,6 +165,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         log.info("resumed from step %d (V/V0 = %.4g)", start_step, fraction)
     else:
         records.append(deflation.observe(0, 1.0, 0))
+        ckpt.add_record(records[0])
 
     snapshot_every = max(1, int(round((1 - cfg.final_volume) / cfg.max_step / max(snapshots - 1, 1))))
     rd.fields.mkdir(exist_ok=True)
@@ -186,7 +179,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     def step_done(rec):
         records.append(rec)
         t = time.perf_counter()
-        ckpt.save(model.state.vec.FV().NumPy(), records, rec.volume_fraction, deflation.state())
+        ckpt.save(model.state.vec.FV().NumPy(), rec, deflation.state())
         if rec.step % snapshot_every == 0:
             vtk.write(rec.step)
         io_time[0] += time.perf_counter() - t
