@@ -106,7 +106,7 @@ class FurrowConfig:
         need(finite(self.tip_size) and 1e-7 <= self.tip_size <= 0.1, "tip-size", "in [1e-7, 0.1] (units of ell)",
              self.tip_size)
         need(finite(self.surface_size) and self.tip_size <= self.surface_size <= 0.5, "surface-size",
-             f"in [tip-size, 0.5] (units of ell)", self.surface_size)
+             "in [tip-size, 0.5] (units of ell)", self.surface_size)
         need(finite(self.max_curvature) and self.max_curvature > 0, "max-curvature", "> 0 (kappa*ell)",
              self.max_curvature)
         need(finite(self.final_volume) and 0 < self.final_volume < 1, "final-volume", "in (0, 1)",

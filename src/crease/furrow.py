@@ -18,7 +18,6 @@ import xarray as xr
 
 from crease import io
 from crease.config import FurrowConfig
-from crease.errors import ConfigError
 
 log = logging.getLogger(__name__)
 

@@ -2,7 +2,8 @@
 
 Every energy density is written once, as a function of the invariants, and works both on NGSolve
 coefficient functions (for assembly and automatic differentiation) and on numpy arrays (for tests and
-post-processing). Stresses are in units of the shear modulus mu.
+post-processing). Stresses are in units of the shear modulus mu. Another incompressible energy of I1
+(Gent, Yeoh, ...) plugs in as a class with the same ``energy_density(i1)``.
 """
 
 from __future__ import annotations
@@ -23,21 +24,6 @@ class NeoHookean:
     def energy_density(self, i1, j=None):
         """W = (mu/2)(I1 - 3); ``j`` is accepted for a common interface and unused."""
         return 0.5 * self.mu * (i1 - 3.0)
-
-
-@dataclass(frozen=True, kw_only=True)
-class MooneyRivlin:
-    """Incompressible Mooney-Rivlin solid, W = (mu1/2)(I1 - 3) + (mu2/2)(I2 - 3), mu = mu1 + mu2.
-
-    Only I1 enters in plane strain for a neo-Hookean solid; this class shows how another energy plugs
-    in (it needs I2, which the kinematics provide).
-    """
-
-    mu1: float = 1.0
-    mu2: float = 0.0
-
-    def energy_density(self, i1, i2):
-        return 0.5 * self.mu1 * (i1 - 3.0) + 0.5 * self.mu2 * (i2 - 3.0)
 
 
 def mixed_energy_density(material: NeoHookean, i1, j, p):
