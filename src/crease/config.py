@@ -51,6 +51,7 @@ class FurrowConfig:
     max_step: float = 0.02
     min_step: float = 1e-6
     max_steps: int = 2000
+    follow_unstable: bool = False  # go on past a loss of stability (recorded in the summary)
     order: int = 2  # displacement order (pressure one lower: Taylor-Hood)
     preset: str | None = None
 

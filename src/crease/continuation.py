@@ -92,7 +92,7 @@ class Deflation:
     def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
                  initial_step: float, max_step: float, min_step: float, max_steps: int,
                  locate_tolerance: float = 1e-3, stability_every: int | None = None,
-                 control: str | None = None):
+                 control: str | None = None, follow_unstable: bool = False):
         self.model = model
         self.solver = NewtonSolver(model.lagrangian, model.state)
         self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
@@ -109,6 +109,12 @@ class Deflation:
         self.mode = "volume"
         self.border: Border | None = None
         self.limit_points: list[dict] = []
+        # follow_unstable: record where the branch loses stability and go on along it (the unstable
+        # furrow beyond the crease nucleation) instead of stopping there
+        self.follow_unstable = follow_unstable
+        self.instabilities: list[dict] = []
+        self._jump_from: int | None = None
+        self._last_step = initial_step
         from crease.stability import StabilityAnalysis
 
         self.stability = StabilityAnalysis(model)
@@ -214,7 +220,13 @@ class Deflation:
         # construction: that is the limit point, recorded in ``limit_points``, not a new instability.
         turned = self.mode == "deflection" and (
             bool(self.limit_points) or (prev is not None and rec.volume_fraction > prev.volume_fraction))
-        if rec.min_eigenvalue < 0 and not turned:
+        if rec.min_eigenvalue < 0 and not turned and self.follow_unstable:
+            if not self.instabilities:
+                self.instabilities.append({"step": rec.step, "volume_fraction": rec.volume_fraction,
+                                           "d_over_ell": rec.d, "kappa_ell": rec.kappa,
+                                           "min_eigenvalue": rec.min_eigenvalue,
+                                           "mode_at_ell": list(self._mode_location)})
+        elif rec.min_eigenvalue < 0 and not turned:
             where = self._mode_location
             return StopInfo("loss_of_stability", f"the constrained Hessian has a negative eigenvalue "
                             f"{rec.min_eigenvalue:.3g} mu/ell^2; its mode is largest at X = "
@@ -295,13 +307,15 @@ class Deflation:
     def state(self) -> dict:
         """Continuation state for a checkpoint."""
         return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
-                "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points}
+                "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points,
+                "instabilities": self.instabilities}
 
     def restore(self, state: dict) -> None:
         self.mode = state["mode"]
         self.step_size = state["step_size"]
         self._scale = state["scale"]
         self.limit_points = list(state.get("limit_points", []))
+        self.instabilities = list(state.get("instabilities", []))
         self.model.v_target.Set(state["v_target"])
         if self.mode == "deflection" and self.border is None:
             self._setup_border()
@@ -337,6 +351,12 @@ class Deflation:
                 m.v_target.Set(vt_backup)
                 self.step_size *= 0.5
                 log.debug("cut back to %g: %s", self.step_size, exc)
+                if self.step_size < min_step and self.follow_unstable and self._jump_from != step:
+                    # at a bifurcation the tangent is singular and Newton stalls in small steps; a step
+                    # larger than the last accepted one lands on the branch beyond it
+                    self._jump_from = step
+                    self.step_size = 4 * self._last_step
+                    continue
                 if self.step_size < min_step:
                     # Newton fails at ever smaller steps: report what the state looked like
                     stop = self.check(prev, None)
@@ -367,6 +387,7 @@ class Deflation:
                 self.step_size *= 0.25
                 continue
             self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
+            self._last_step = abs(target - current)
             step += 1
             if self.mode == "deflection" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
                 # V passed a minimum along the branch: under volume control the furrow would jump here

@@ -149,7 +149,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
                            inclusion=cfg.inclusion, order=cfg.order)
     deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
                           initial_step=min(cfg.initial_step, cfg.max_step), max_step=cfg.max_step, min_step=cfg.min_step,
-                          max_steps=cfg.max_steps)
+                          max_steps=cfg.max_steps, follow_unstable=cfg.follow_unstable)
     ckpt = _Checkpoint(rd, cfg, model.space.ndof)
     resumed = ckpt.load()
     records: list = []
@@ -215,6 +215,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         "steps": len(records) - 1,
         "control": deflation.control,
         "limit_points": deflation.limit_points,
+        "instabilities": deflation.instabilities,
         "final": {"volume_fraction": last.volume_fraction, "d_over_ell": last.d, "kappa_ell": last.kappa,
                   "pressure_over_mu": last.pressure},
         "fits": fits,

@@ -32,6 +32,8 @@ def furrow(
     max_steps: Optional[int] = typer.Option(None, help="Step budget."),
     max_step: Optional[float] = typer.Option(None, help="Largest decrement of V/V0 per step."),
     refine_width: Optional[float] = typer.Option(None, help="Width of the refined surface band [ell]."),
+    follow_unstable: Optional[bool] = typer.Option(None, "--follow-unstable/--stop-on-instability",
+                                                  help="Go on along the branch past a loss of stability."),
     out: Path = typer.Option(Path("runs/furrow"), help="Run directory."),
     progress: bool = typer.Option(True, help="Show a progress bar."),
 ) -> None:
@@ -44,7 +46,8 @@ def furrow(
             preset, geometry=geometry, inclusion=inclusion, radius=radius, gap=gap, modulus=modulus,
             surface_tension=surface_tension, wall_tension=wall_tension, half_width=half_width, center_height=center_height,
             tip_size=tip_size, surface_size=surface_size, max_curvature=max_curvature,
-            final_volume=final_volume, max_steps=max_steps, max_step=max_step, refine_width=refine_width)
+            final_volume=final_volume, max_steps=max_steps, max_step=max_step, refine_width=refine_width,
+            follow_unstable=follow_unstable)
         from crease.furrow import run_furrow
 
         result = run_furrow(cfg, out, progress=progress)
