@@ -106,6 +106,8 @@ class Deflation:
         # the liquid inclusion is followed in the tip deflection d after its first volume step, so that
         # limit points of the volume (where the volume-controlled furrow would jump) are passed
         self.control = control or ("deflection" if model.inclusion == "liquid" else "volume")
+        if self.control not in ("volume", "deflection", "arclength"):
+            raise ValueError(f"control must be 'volume', 'deflection' or 'arclength' (got {self.control!r})")
         self.mode = "volume"
         self.border: Border | None = None
         self.limit_points: list[dict] = []
@@ -218,7 +220,7 @@ class Deflation:
                              "wall_min_stretch_at": list(self._wall_min_location())})
         # Past a minimum of V (deflection control) the volume-constrained Hessian is indefinite by
         # construction: that is the limit point, recorded in ``limit_points``, not a new instability.
-        turned = self.mode == "deflection" and (
+        turned = self.mode != "volume" and (
             bool(self.limit_points) or (prev is not None and rec.volume_fraction > prev.volume_fraction))
         if rec.min_eigenvalue < 0 and not turned and self.follow_unstable:
             if not self.instabilities:
@@ -247,7 +249,7 @@ class Deflation:
         if rec.kappa >= self.max_curvature:
             return StopInfo("max_curvature", f"kappa*ell = {rec.kappa:.4g} reached {self.max_curvature:g}")
         if rec.volume_fraction <= self.final_volume * (1 + 1e-12) or (
-                self.mode == "deflection" and rec.volume_fraction <= self.final_volume + self.locate_tolerance):
+                self.mode != "volume" and rec.volume_fraction <= self.final_volume + self.locate_tolerance):
             return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
         return None
 
@@ -270,28 +272,44 @@ class Deflation:
         p_dof = space.Range(3).start
         c = np.zeros(space.ndof)
         c[uy_dof] = 1.0
+        self._tip_row = c.copy()
         b = np.zeros(space.ndof)
         b[p_dof] = 1.0  # R_P = V_target - V(u)
         self.border = Border(parameter=m.v_target, load_gradient=b, constraint=c, target=0.0)
 
     def _control(self, rec: StepRecord) -> float:
+        if self.mode == "arclength":
+            return self._s
         return rec.volume_fraction if self.mode == "volume" else rec.d
 
     def _apply_control(self, target: float) -> None:
         if self.mode == "volume":
             self.set_load(target)
-        else:
+        elif self.mode == "deflection":
             self.border.target = -target  # u_y(tip) = -d
+        else:
+            # pseudo-arclength in the plane (d / scale, V/V0): the step ds is taken along the secant
+            # (t_d, t_v) of the last two states, d = -u_y(tip), V/V0 = V_target / V0
+            (d0, v0), (d1, v1) = self._hist
+            td, tv = (d1 - d0) / self._scale, v1 - v0
+            norm = math.hypot(td, tv)
+            td, tv = td / norm, tv / norm
+            b = self.border
+            b.constraint = -(td / self._scale) * self._tip_row
+            b.parameter_coefficient = tv / self.model.reference_volume
+            b.target = (target - self._s) + td * d1 / self._scale + tv * v1
 
     def _solve(self, step: int):
         if self.mode == "volume":
             return self.solver.solve(step=step)
-        return self.solver.solve(step=step, border=self.border)
+        return self.solver.solve(step=step, border=self.border)  # deflection or arclength
 
     def _switch_to_deflection(self, prev: StepRecord, rec: StepRecord) -> None:
         """After the first volume step: continue in d, with step limits scaled by dd/d(V/V0) there."""
         scale = (rec.d - prev.d) / (prev.volume_fraction - rec.volume_fraction)
-        self.mode = "deflection"
+        self.mode = self.control
+        self._s = 0.0
+        self._hist = [(prev.d, prev.volume_fraction), (rec.d, rec.volume_fraction)]
         self._scale = scale
         self.step_size *= scale
         self._prev_vec = None
@@ -301,14 +319,15 @@ class Deflation:
     @property
     def _limits(self) -> tuple[float, float, float]:
         """(max_step, min_step, locate_tolerance) in the current control variable."""
-        k = 1.0 if self.mode == "volume" else self._scale
+        k = 1.0 if self.mode in ("volume", "arclength") else self._scale
         return self.max_step * k, self.min_step * k, self.locate_tolerance * k
 
     def state(self) -> dict:
         """Continuation state for a checkpoint."""
         return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
                 "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points,
-                "instabilities": self.instabilities}
+                "instabilities": self.instabilities, "s": getattr(self, "_s", 0.0),
+                "hist": getattr(self, "_hist", None)}
 
     def restore(self, state: dict) -> None:
         self.mode = state["mode"]
@@ -316,8 +335,10 @@ class Deflation:
         self._scale = state["scale"]
         self.limit_points = list(state.get("limit_points", []))
         self.instabilities = list(state.get("instabilities", []))
+        self._s = state.get("s", 0.0)
+        self._hist = [tuple(h) for h in state["hist"]] if state.get("hist") else None
         self.model.v_target.Set(state["v_target"])
-        if self.mode == "deflection" and self.border is None:
+        if self.mode in ("deflection", "arclength") and self.border is None:
             self._setup_border()
 
     # --- the loop -----------------------------------------------------------------------------
@@ -378,7 +399,7 @@ class Deflation:
             rec = self.observe(step + 1, fraction, report.iterations)
             rec.wall_s = time.perf_counter() - t
             stop = self.check(rec, prev)
-            events = EVENTS + (("target_reached",) if self.mode == "deflection" else ())
+            events = EVENTS + (("target_reached",) if self.mode != "volume" else ())
             if stop is not None and stop.reason in events and self.step_size > locate:
                 # an instability (or the target) was crossed within this step: go back and approach
                 # it in smaller steps, so that it is located to ``locate_tolerance``
@@ -388,18 +409,21 @@ class Deflation:
                 continue
             self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
             self._last_step = abs(target - current)
+            if self.mode == "arclength":
+                self._s = target
+                self._hist = [self._hist[1], (rec.d, rec.volume_fraction)]
             step += 1
-            if self.mode == "deflection" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
+            if self.mode != "volume" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
                 # V passed a minimum along the branch: under volume control the furrow would jump here
                 self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
                                           "d_over_ell": prev.d, "kappa_ell": prev.kappa})
-            if stop is not None and stop.reason == "target_reached" and self.mode == "deflection":
+            if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
                 rec = self._land_on_volume(rec, step) or rec
             if on_step is not None:
                 on_step(rec)
             if stop is not None:
                 return stop
-            if self.mode == "volume" and self.control == "deflection":
+            if self.mode == "volume" and self.control in ("deflection", "arclength"):
                 self._switch_to_deflection(prev, rec)
                 max_step = self._limits[0]
             prev = rec
@@ -430,7 +454,7 @@ class Deflation:
         w = (target - current) / (current - self._prev_load)
         cur = self.model.state.vec.FV().NumPy()
         cur += (cur - self._prev_vec) * w
-        if self.mode == "deflection":
+        if self.mode != "volume":
             vt = float(self.model.v_target.Get())
             self.model.v_target.Set(vt + (vt - self._prev_vt) * w)
 

@@ -53,16 +53,18 @@ class Border:
 
     Used for continuation in a quantity other than the load: lambda is the load parameter (an
     ``ngs.Parameter``), ``load_gradient`` = dR/dlambda (a vector over the DOFs), and the constraint is
-    linear, g(x) = c . x - target (e.g. the tip displacement prescribed).
+    linear, g(x, lambda) = c . x + c_lambda lambda - target (the tip displacement prescribed, or a
+    pseudo-arclength condition along the secant in (d, V)).
     """
 
     parameter: ngs.Parameter
     load_gradient: "object"  # numpy array, dR/dlambda
     constraint: "object"  # numpy array c
     target: float
+    parameter_coefficient: float = 0.0  # c_lambda: g = c . x + c_lambda lambda - target
 
     def residual(self, x) -> float:
-        return float(self.constraint @ x - self.target)
+        return float(self.constraint @ x + self.parameter_coefficient * self.parameter.Get() - self.target)
 
 
 class NewtonSolver:
@@ -142,7 +144,8 @@ class NewtonSolver:
                 c = border.constraint
                 g = border.residual(self.state.vec.FV().NumPy())
                 z1n, z2n = self._du.FV().NumPy(), z2.FV().NumPy()
-                dlam = (g - c @ z1n) / (c @ z2n)
+                # c.dx + c_lambda dlam = -g
+                dlam = (g - c @ z1n) / (c @ z2n - border.parameter_coefficient)
                 self._du.data += dlam * z2  # the step is -(z1 + dlam z2), applied below as -alpha du
                 lam0 = border.parameter.Get()
             self._trial.data = self.state.vec
