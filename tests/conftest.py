@@ -1,4 +1,5 @@
 import os
+import warnings
 
 import numpy as np
 import pytest
@@ -22,7 +23,8 @@ def _ngsolve_threads():
 
 @pytest.fixture
 def raise_on_fp_errors():
-    """Floating-point errors raise (for tests that fit or analyse data: no silent NaN)."""
-    old = np.seterr(all="raise")
-    yield
-    np.seterr(**old)
+    """Floating-point errors raise (for tests that fit or analyse data: no silent NaN or inf):
+    numpy's invalid/divide/overflow raise, and any RuntimeWarning (scipy's included) is an error."""
+    with np.errstate(all="raise", under="ignore"), warnings.catch_warnings():
+        warnings.filterwarnings("error", category=RuntimeWarning)
+        yield

@@ -18,7 +18,6 @@ of the same synthetic branch (numbers in the comments next to each tolerance).
 from __future__ import annotations
 
 import math
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -124,15 +123,7 @@ def write_run(tmp_path: Path, ds: xr.Dataset, summary: dict | None = None) -> Pa
     return run
 
 
-@pytest.fixture(autouse=True)
-def _strict_floats():
-    """Floating-point errors (invalid, divide, overflow) fail the test, as RuntimeWarnings made
-    errors; exempt only crease.theory.fits, whose bound padding evaluates ``-inf + inf`` in a branch
-    that ``np.where`` then discards (harmless, reported to its author)."""
-    with np.errstate(all="warn", under="ignore"), warnings.catch_warnings():
-        warnings.filterwarnings("error", category=RuntimeWarning)
-        warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"crease\.theory\.fits")
-        yield
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

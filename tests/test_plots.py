@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import importlib.util
 import math
-import warnings
 from pathlib import Path
 
 import matplotlib.image as mpimg
@@ -40,15 +39,7 @@ def _check_png(path: Path, figsize: tuple[float, float]) -> np.ndarray:
     return img
 
 
-@pytest.fixture(autouse=True)
-def _strict_floats():
-    """Floating-point errors (invalid, divide, overflow) fail the test, as RuntimeWarnings made
-    errors; exempt only crease.theory.fits, whose bound padding evaluates ``-inf + inf`` in a branch
-    that ``np.where`` then discards (harmless, reported to its author)."""
-    with np.errstate(all="warn", under="ignore"), warnings.catch_warnings():
-        warnings.filterwarnings("error", category=RuntimeWarning)
-        warnings.filterwarnings("ignore", category=RuntimeWarning, module=r"crease\.theory\.fits")
-        yield
+pytestmark = pytest.mark.usefixtures("raise_on_fp_errors")
 
 
 @pytest.fixture

@@ -126,6 +126,7 @@ class Deflation:
         self.stability_every = stability_every
         self._mode_location: tuple[float, float] | None = None
         self._eig_max = 0.0
+        self._wall_lengths: np.ndarray | None = None
         self.timing = {"stability": 0.0}
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
@@ -183,10 +184,11 @@ class Deflation:
         ux, uy = m.state.components[0], m.state.components[1]
         bnd = m.mesh.Boundaries("inclusion")
         vals = ngs.Integrate(m._deformed_line_element(ux, uy), m.mesh, definedon=bnd, element_wise=True)
-        lens = ngs.Integrate(ngs.CF(1.0), m.mesh, definedon=bnd, element_wise=True)
-        v, l_ = vals.NumPy(), lens.NumPy()
-        mask = l_ > 0
-        return v[mask] / l_[mask], np.nonzero(mask)[0]
+        if self._wall_lengths is None:  # reference segment lengths: fixed, computed once
+            lens = ngs.Integrate(ngs.CF(1.0), m.mesh, definedon=bnd, element_wise=True).NumPy().copy()
+            self._wall_index = np.nonzero(lens > 0)[0]
+            self._wall_lengths = lens[self._wall_index]
+        return vals.NumPy()[self._wall_index] / self._wall_lengths, self._wall_index
 
     def wall_min_stretch(self) -> float:
         st, _ = self._wall_stretches()

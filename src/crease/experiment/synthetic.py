@@ -279,6 +279,23 @@ def edge_errors(points_rc: np.ndarray, truth: ShadowgraphTruth) -> np.ndarray:
 # ----------------------------------------------------------------------------------------------------
 
 
+
+def _write_frames(out: Path, stack_name: str, frames, fmt: str) -> Path:
+    """Write a frame sequence as one TIFF stack ``out/stack_name`` or as ``out/frames/frame_NNNNN``."""
+    from crease.experiment.images import write_image, write_tiff_stack
+
+    if fmt == "tiff-stack":
+        target = out / stack_name
+        write_tiff_stack(target, frames)
+    elif fmt in ("png", "tiff"):
+        target = out / "frames"
+        ext = ".png" if fmt == "png" else ".tif"
+        for i, img in enumerate(frames):
+            write_image(target / f"frame_{i:05d}{ext}", img)
+    else:
+        raise ConfigError(f"--format: must be tiff-stack, png or tiff, got {fmt!r}")
+    return target
+
 def write_shadowgraph_sequence(out: Path | str, shapes: Sequence[FurrowShape | None], *,
                                shape: tuple[int, int] = (512, 512), scale: float = 10e-6,
                                blur_px: float = 1.5, snr: float = 20.0, bit_depth: int = 16,
@@ -295,7 +312,6 @@ def write_shadowgraph_sequence(out: Path | str, shapes: Sequence[FurrowShape | N
     """
     import xarray as xr
 
-    from crease.experiment.images import write_image, write_tiff_stack
     from crease.io import write_dataset_atomic, write_json_atomic
 
     out = Path(out)
@@ -315,16 +331,7 @@ def write_shadowgraph_sequence(out: Path | str, shapes: Sequence[FurrowShape | N
                 progress(i)
             yield img
 
-    if fmt == "tiff-stack":
-        target = out / "shadowgraph.tif"
-        write_tiff_stack(target, frames())
-    elif fmt in ("png", "tiff"):
-        target = out / "frames"
-        ext = ".png" if fmt == "png" else ".tif"
-        for i, img in enumerate(frames()):
-            write_image(target / f"frame_{i:05d}{ext}", img)
-    else:
-        raise ConfigError(f"--format: must be tiff-stack, png or tiff, got {fmt!r}")
+    target = _write_frames(out, "shadowgraph.tif", frames(), fmt)
 
     # keep the file small: the edge at ~0.25 px spacing is plenty for distances (segments refine it)
     stride = max(1, int(round(0.25 / 0.02)))
@@ -512,7 +519,6 @@ def write_particle_sequence(out: Path | str, fields: Sequence[Callable], *,
     """
     import xarray as xr
 
-    from crease.experiment.images import write_image, write_tiff_stack
     from crease.io import write_dataset_atomic, write_json_atomic
 
     out = Path(out)
@@ -544,16 +550,7 @@ def write_particle_sequence(out: Path | str, fields: Sequence[Callable], *,
             yield render_particles(r, c, shape, sigma_px=sigma_px, amplitude=amp, snr=snr,
                                    bit_depth=bit_depth, rng=rng)
 
-    if fmt == "tiff-stack":
-        target = out / "particles.tif"
-        write_tiff_stack(target, frames())
-    elif fmt in ("png", "tiff"):
-        target = out / "frames"
-        ext = ".png" if fmt == "png" else ".tif"
-        for i, img in enumerate(frames()):
-            write_image(target / f"frame_{i:05d}{ext}", img)
-    else:
-        raise ConfigError(f"--format: must be tiff-stack, png or tiff, got {fmt!r}")
+    target = _write_frames(out, "particles.tif", frames(), fmt)
     visible = np.zeros(X.size, dtype=bool)
     for r, c in zip(rows_all, cols_all):
         visible |= (r > -2) & (r < H + 1) & (c > -2) & (c < W + 1)
