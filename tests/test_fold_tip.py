@@ -56,3 +56,33 @@ def test_fold_is_on_the_symmetry_line_at_round_off(seeded):
     assert ob.y_T < ob.y_C < 0.0
     # fold length: stretch along the fold between 1/sqrt2 (at T) and ~lambda (at C)
     assert 0.6 * XC < ob.fold_length < 0.8 * XC
+
+
+def test_edge_intensity_fit_recovers_a_synthetic_traction():
+    from crease.fold import edge_intensity_fit
+
+    s = np.geomspace(1e-6, 1e-2, 60)
+    t = -0.03 * s**-0.5 + 20.0 * s**0.5 - 5.0 * s**1.5
+    K, A, B = edge_intensity_fit(s, t, 1e-6, 1e-2)
+    assert K == pytest.approx(-0.03, rel=1e-9)
+    assert A == pytest.approx(20.0, rel=1e-7)
+
+
+def test_bilateral_fold_energy_and_edge_intensity_fall_towards_the_maxwell_point():
+    """Following the pinned fold down in lambda: K < 0 (it would recede) and Delta E > 0 (a frictionless
+    bilateral zone costs dE = c K^2 dX_C >= 0, so a half-space crease has Delta E >= 0, zero only at
+    K = 0, the Maxwell point ~0.646). Both |K| and Delta E must fall as lambda falls towards it."""
+    from crease.fold import edge_intensity
+
+    model = CreaseModel(BlockDomain(fold_reference_length=XC), MeshOptions(tip_size=1e-3, cusp_size=1e-2))
+    model.seed(0.75)
+    K, dE = [], []
+    for lam in (0.75, 0.74, 0.73, 0.72, 0.71, 0.70):
+        model.follow_stretch(lam)
+        K.append(edge_intensity(model))
+        dE.append(model.energy_difference())
+    K, dE = np.array(K), np.array(dE)
+    assert np.all(K < 0) and np.all(dE > 0)
+    assert np.all(np.diff(np.abs(K)) < 0) and np.all(np.diff(dE) < 0)
+    # and they fall faster as lambda falls (towards a zero, not a slow drift)
+    assert np.all(np.diff(dE, 2) < 0)

@@ -183,6 +183,23 @@ class CreaseModel:
         self.newton.set_fixed(fx)
         self.newton.solve()
 
+    def follow_stretch(self, stretch: float):
+        """Move the side walls to ``stretch`` with the fold held (bilateral) and solve.
+
+        The walls move through ``solve_fixed_to`` (tangent predictor of the jump). Writing the new wall
+        values into the state first leaves the predictor nothing to predict, distorts the wall
+        elements and made Newton fail at lambda = 0.71 (docs/crease.md, items 4-5); with the predictor
+        the fold follows lambda to 0.678.
+        """
+        fx = self._fold_fixed()
+        self.newton.set_fixed(fx)
+        fixed = np.concatenate([self.wall_dofs, self.wall_bubbles])
+        values = np.concatenate([np.full(self.wall_dofs.size, (stretch - 1.0) * self.domain.half_width),
+                                 np.zeros(self.wall_bubbles.size)])
+        rep = self.newton.solve_fixed_to(values, fixed)
+        self.stretch = float(stretch)
+        return rep
+
     def solve_fold(self, *, traction_target: float = 0.0, max_iterations: int = 40) -> dict:
         """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``t_h(C) = traction_target``,
         the compression ``lambda`` the extra unknown. Returns a report dict; raises ConvergenceError."""

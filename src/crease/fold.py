@@ -91,6 +91,37 @@ def fold_observables(model, residual=None) -> FoldObservables:
         traction_y=yf - y_T, traction_distance=y_C - yf, traction=t_cauchy, traction_nominal=tf)
 
 
+def edge_intensity_fit(s, t, s_min: float, s_max: float) -> tuple[float, float, float]:
+    r"""Least-squares fit of the traction next to the end C of a bilateral contact zone,
+    :math:`t(s) = K s^{-1/2} + A s^{1/2} + B s^{3/2}` over ``s_min < s < s_max`` (s the distance to C).
+
+    ``K`` is the edge-singularity intensity (stress times length^1/2): ``K = 0`` is the Signorini
+    (equilibrium) end of contact, ``K > 0`` a contact that would extend (penetration beyond C),
+    ``K < 0`` one that would recede (tension at C). Returns ``(K, A, B)``.
+    """
+    s = np.asarray(s, dtype=float)
+    t = np.asarray(t, dtype=float)
+    w = (s > s_min) & (s < s_max)
+    if w.sum() < 4:
+        raise ValueError(f"edge_intensity_fit: {int(w.sum())} points in ({s_min:g}, {s_max:g}), need >= 4")
+    a = np.column_stack([s[w] ** -0.5, s[w] ** 0.5, s[w] ** 1.5])
+    coef, *_ = np.linalg.lstsq(a, t[w], rcond=None)
+    return float(coef[0]), float(coef[1]), float(coef[2])
+
+
+def edge_intensity(model, *, window: tuple[float, float] = (3.0, 0.2)) -> float:
+    """K at C of a solved bilateral fold (units mu H^1/2): :func:`edge_intensity_fit` of the nominal
+    traction at the fold's vertices and midpoints, from ``window[0]`` elements at C to ``window[1] X_C``."""
+    xc = model.domain.fold_reference_length
+    tv, tm = model.contact.nodal_tractions(model.residual())
+    c = model.contact
+    X = np.concatenate([c.vertex_X, c.mid_X])
+    t = np.concatenate([tv, tm])
+    inside = X < xc * (1 - 1e-9)
+    h_c = model.mesh_options.cusp_size * xc
+    return edge_intensity_fit(xc - X[inside], t[inside], window[0] * h_c, window[1] * xc)[0]
+
+
 @dataclass
 class TipFields:
     """Stretches and pressure of the computed state along a ray from T, against (SP).
