@@ -73,6 +73,14 @@ class StabilityAnalysis:
         vals, vecs = sla.eigsh(K, k=self.k, M=self.mass, sigma=-1e-6, which="LM")
         order = np.argsort(vals)
         vals, vecs = vals[order], vecs[:, order]
+        if vals[0] > 0:
+            # the eigenvalues nearest zero are all positive; a negative one further from zero than they
+            # are (after a jump onto an unstable branch) would be missed. The eigenvalue nearest
+            # -2 vals[-1] is negative if any lies in (-4 vals[-1], 0).
+            low, low_vec = sla.eigsh(K, k=1, M=self.mass, sigma=-2.0 * vals[-1], which="LM")
+            if low[0] < 0:
+                vals = np.concatenate([low, vals[:-1]])
+                vecs = np.column_stack([low_vec[:, 0], vecs[:, :-1]])
         full = np.zeros(m.space.ndof)
         full[self.free] = vecs[:, 0]
         ux = full[self._ux_range.start:self._ux_range.stop]
