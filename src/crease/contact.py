@@ -232,6 +232,35 @@ class ContactSurface:
         out[loc] = w / self.weight
         return out  # local to the component; callers add the offset
 
+    def nodal_traction_matrix(self) -> sp.csr_matrix:
+        """Sparse ``N`` with ``(t_vertices, t_midpoints) = N t_A``, ``t_A`` the traction coefficients on
+        the fixed DOFs (in the order of :meth:`fixed_dofs`)."""
+        loc = self._active_local_dofs()
+        pos = {int(d): i for i, d in enumerate(loc)}
+        nv, ne = self.vertex_X.size, self.edge_vertices.shape[0]
+        rows, cols, vals = [], [], []
+        for i, d in enumerate(self.vertex_dofs):
+            if int(d) in pos:
+                rows.append(i), cols.append(pos[int(d)]), vals.append(1.0)
+        for e, (a, b) in enumerate(self.edge_vertices):
+            for v in (a, b):
+                if int(self.vertex_dofs[v]) in pos:
+                    rows.append(nv + e), cols.append(pos[int(self.vertex_dofs[v])]), vals.append(0.5)
+            bub = int(self.edge_bubbles[e])
+            if bub >= 0 and bub in pos:
+                rows.append(nv + e), cols.append(pos[bub]), vals.append(-1.0 / 8.0)
+        return sp.csr_matrix((vals, (rows, cols)), shape=(nv + ne, loc.size))
+
+    def traction_functional_of_nodes(self, weights: np.ndarray) -> np.ndarray:
+        """Vector ``a`` over the component's DOFs with ``sum_n weights_n t_n = a . R`` (``t_n`` the nodal
+        tractions of :meth:`nodal_tractions`, vertices then midpoints; R the residual, local indices)."""
+        loc = self._active_local_dofs()
+        m = self._boundary_mass()[loc][:, loc].tocsc()
+        w = spla.spsolve(m, self.nodal_traction_matrix().T @ np.asarray(weights, dtype=float))
+        out = np.zeros(self.space.ndof)
+        out[loc] = np.atleast_1d(w) / self.weight
+        return out
+
     def nodal_tractions(self, residual: np.ndarray):
         """Nominal traction ``t_h`` at the vertices and midpoints (zero where no DOF is fixed)."""
         loc = self._active_local_dofs()

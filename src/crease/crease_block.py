@@ -37,6 +37,7 @@ import ngsolve as ngs
 
 from crease.contact import ConstrainedNewton, ContactMetrics, ContactSurface
 from crease.errors import ConvergenceError
+from crease.fold import edge_intensity_functional
 from crease.geometry.block import BlockDomain, block_mesh
 from crease.materials import NeoHookean
 from crease.model import bulk_lagrangian_density
@@ -57,7 +58,9 @@ class MeshOptions:
     tip_size: float = 1e-3
     cusp_size: float = 1e-6
     fold_size: float = 0.05
-    surface_band: float = 1.0
+    layer_size: float = 0.05
+    layer_depth: float = 0.2
+    layer_width: float = 10.0
     max_size: float = 0.1
     grading: float = 0.25
 
@@ -74,7 +77,9 @@ class CreaseModel:
         mo = self.mesh_options
         t = time.perf_counter()
         self.mesh = block_mesh(domain, tip_size=mo.tip_size, cusp_size=mo.cusp_size, fold_size=mo.fold_size,
-                               surface_band=mo.surface_band, max_size=mo.max_size, grading=mo.grading)
+                               layer_size=mo.layer_size, layer_depth=mo.layer_depth, layer_width=mo.layer_width,
+                               max_size=mo.max_size,
+                               grading=mo.grading)
         self.mesh_time = time.perf_counter() - t
         mesh = self.mesh
         self.vx = ngs.H1(mesh, order=2, dirichlet="axis|wall")
@@ -200,9 +205,10 @@ class CreaseModel:
         self.stretch = float(stretch)
         return rep
 
-    def solve_fold(self, *, traction_target: float = 0.0, max_iterations: int = 40) -> dict:
-        """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``t_h(C) = traction_target``,
-        the compression ``lambda`` the extra unknown. Returns a report dict; raises ConvergenceError."""
+    def solve_fold(self, *, intensity_target: float = 0.0, max_iterations: int = 40) -> dict:
+        """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and the edge intensity at C
+        ``K = intensity_target`` (``crease.fold.edge_intensity``), the compression ``lambda`` the extra
+        unknown. Returns a report dict; raises ConvergenceError."""
         fx = self._fold_fixed()
         target = self.vec.copy()
         self.contact.impose(target)
@@ -210,7 +216,7 @@ class CreaseModel:
         nw = self.newton
         nw.set_fixed(fx)
         free = nw._free
-        a = self.contact.traction_functional(self.cusp_vertex)  # t_C = a . R (a local to u_x = global)
+        a = edge_intensity_functional(self)  # K = a . R (a local to u_x = global)
         a_full = np.zeros(self.ndof)
         a_full[: a.size] = a
         ew = np.zeros(self.ndof)
@@ -222,7 +228,7 @@ class CreaseModel:
 
         def merit():
             r = self.residual()
-            g = float(a_full @ r) - traction_target
+            g = float(a_full @ r) - intensity_target
             rf = r.copy()
             rf[~free] = 0.0
             return math.hypot(float(np.linalg.norm(rf)), g * scale), rf, g
@@ -275,18 +281,59 @@ class CreaseModel:
             log.debug("fold newton %d: merit %.3e, lambda %.10f, alpha %g", its, m, self.stretch, alpha)
         return {"iterations": its, "merit": m, "stretch": self.stretch, "wall_s": time.perf_counter() - t0}
 
-    def solve_fold_ramped(self, steps: int = 4) -> dict:
-        """``solve_fold`` from a state whose C-traction is far from zero: ramp the target to 0."""
-        t_c = self.cusp_traction()
-        rep = {}
-        for k in range(1, steps + 1):
-            rep = self.solve_fold(traction_target=t_c * (1 - k / steps))
-        return rep
+    def solve_equilibrium(self, *, first_step: float = 0.01, fine_below: float = 0.66,
+                          fine_step: float = 0.0025, approach: float = 0.2) -> dict:
+        """From a seeded fold (K < 0), follow lambda down until K has risen to ``approach`` times its
+        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_fold``).
+
+        Why in two stages (docs/crease.md): ``K = 0`` is far from the seed (K = -0.12 at 0.75 for
+        X_C = 0.05 H), and the bordered solve from there stalls; following lambda with the tangent
+        predictor keeps every state an equilibrium of the bilateral fold.
+        """
+        from crease.fold import edge_intensity
+
+        k_seed = edge_intensity(self)
+        lam, step = self.stretch, first_step
+        while True:
+            target = lam - step
+            try:
+                self.follow_stretch(target)
+            except ConvergenceError:
+                step *= 0.5
+                if step < 1e-5:
+                    raise ConvergenceError(f"crease: the fold could not be followed below lambda = {lam:.5f}",
+                                           reason="fold path")
+                continue
+            lam = target
+            k = edge_intensity(self)
+            log.debug("fold path: lambda %.5f, K %.4e", lam, k)
+            if k >= approach * k_seed:
+                break
+            if lam < fine_below + 1e-12:
+                step = min(step, fine_step)
+        return self.solve_fold(intensity_target=0.0)
 
     def cusp_traction(self) -> float:
         self._fold_fixed()
         tv, _ = self.contact.nodal_tractions(self.residual())
         return float(tv[self.cusp_vertex])
+
+    def carried_to(self, domain: BlockDomain | None = None, mesh_options: MeshOptions | None = None,
+                   *, scale: float = 1.0) -> "CreaseModel":
+        """A model on a new mesh (finer at C, or for another fold length) whose state is this one carried
+        over by the similarity map (``transfer_state``) and solved again for ``K = 0``."""
+        new = CreaseModel(domain or self.domain, mesh_options or self.mesh_options, self.material,
+                          self.options)
+        transfer_state(self, new, scale)
+        new.stretch = self.stretch
+        fx = new._fold_fixed()
+        target = new.vec.copy()
+        new.contact.impose(target)
+        new.vec[fx] = target[fx]
+        new.newton.set_fixed(fx)
+        new.newton.solve()
+        new.solve_fold(intensity_target=0.0)
+        return new
 
 
 # --- carrying a state to another mesh / fold length -------------------------------------------------
@@ -405,42 +452,32 @@ class CreaseConfig:
         return d
 
 
+def solve_crease(fold_reference_length: float, *, cusp_size: float = 1e-6, tip_size: float = 1e-3,
+                 seed_stretch: float = 0.75) -> CreaseModel:
+    """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
+    on a mesh graded to 1e-2 X_C at C, then refine C a decade at a time down to ``cusp_size``, each
+    state carried over and solved again (a singular C-field does not survive interpolation, the regular
+    K = 0 one does; the seeding itself fails on meshes graded below 1e-2 X_C, docs/crease.md)."""
+    coarse = max(cusp_size, 1e-2)
+    model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
+                        MeshOptions(tip_size=tip_size, cusp_size=coarse))
+    model.seed(seed_stretch)
+    model.solve_equilibrium()
+    size = coarse
+    while size > cusp_size * (1 + 1e-9):
+        size = max(size / 10.0, cusp_size)
+        model = model.carried_to(mesh_options=MeshOptions(tip_size=tip_size, cusp_size=size))
+    return model
+
+
+def rescaled_crease(model: CreaseModel, fold_reference_length: float) -> CreaseModel:
+    """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again)."""
+    scale = fold_reference_length / model.domain.fold_reference_length
+    return model.carried_to(BlockDomain(fold_reference_length=fold_reference_length), scale=scale)
+
+
 def run_fold(config: CreaseConfig, out, *, threads: int = 2) -> dict:
-    """Run the compressed-block crease job into the run directory ``out``; returns the summary.
+    """Run the compressed-block crease job into the run directory ``out``; returns the summary."""
+    from crease.fold_job import run_fold_job
 
-    Status (docs/crease.md): the seeding of the fold and the bilateral-fold equilibria work; the
-    solve for the compression at which the traction at C vanishes does not converge yet, so this job
-    writes ``config.toml`` and raises ``ConvergenceError`` (no ``summary.json``: an unfinished run).
-    """
-    from crease import io
-
-    config.validate()
-    rd = io.RunDirectory.prepare(out)
-    ngs.SetNumThreads(threads)
-    io.write_toml_atomic(rd.config, config.to_dict())
-    L = config.fold_length if config.fold_length is not None else 1.0 / 320.0
-    xc = L * math.sqrt(2.0) * 0.97  # fold stretch ~ 1/sqrt2 (measured L/X_C = 0.67-0.73)
-    model = CreaseModel(BlockDomain(fold_reference_length=xc),
-                        MeshOptions(tip_size=config.tip_size, cusp_size=max(config.cusp_size, 1e-2)))
-    t0 = time.perf_counter()
-    model.seed(config.seed_stretch)
-    model.solve_fold_ramped()
-    # (reached only once the fold solve converges; see docs/crease.md, "What is left")
-    import xarray as xr
-
-    from crease.fold import fold_observables
-
-    ob = fold_observables(model)
-    metrics = model.contact_metrics()
-    units = {"stretch": "1", "fold_length": "H", "energy": "mu H^2", "energy_difference": "mu H^2"}
-    data = {"stretch": [model.stretch], "fold_length": [ob.fold_length], "energy": [model.energy()],
-            "energy_difference": [model.energy_difference()]}
-    ds = xr.Dataset({k: ("step", v, {"units": units[k]}) for k, v in data.items()}, coords={"step": [0]})
-    ds.attrs.update(kind="fold", geometry="plane")
-    io.write_dataset_atomic(rd.branch, ds)
-    summary = {"kind": "fold", "contact": {"max_penetration": metrics.max_penetration,
-                                           "complementarity": metrics.complementarity},
-               "mesh": {"dofs": model.ndof}, "timing": {"wall_s": time.perf_counter() - t0},
-               "versions": io.versions()}
-    io.write_json_atomic(rd.summary, summary)
-    return summary
+    return run_fold_job(config, out, threads=threads)

@@ -109,17 +109,36 @@ def edge_intensity_fit(s, t, s_min: float, s_max: float) -> tuple[float, float, 
     return float(coef[0]), float(coef[1]), float(coef[2])
 
 
+def _edge_window(model, window):
+    """Distances to C of the fold's contact nodes (vertices, midpoints) and the mask of the fit window."""
+    xc = model.domain.fold_reference_length
+    c = model.contact
+    s = xc - np.concatenate([c.vertex_X, c.mid_X])
+    h_c = model.mesh_options.cusp_size * xc
+    w = (s > window[0] * h_c) & (s < window[1] * xc)
+    if w.sum() < 4:
+        raise ValueError(f"edge intensity: {int(w.sum())} fold nodes in the fit window, need >= 4")
+    return s, w
+
+
 def edge_intensity(model, *, window: tuple[float, float] = (3.0, 0.2)) -> float:
     """K at C of a solved bilateral fold (units mu H^1/2): :func:`edge_intensity_fit` of the nominal
     traction at the fold's vertices and midpoints, from ``window[0]`` elements at C to ``window[1] X_C``."""
-    xc = model.domain.fold_reference_length
+    s, w = _edge_window(model, window)
     tv, tm = model.contact.nodal_tractions(model.residual())
-    c = model.contact
-    X = np.concatenate([c.vertex_X, c.mid_X])
     t = np.concatenate([tv, tm])
-    inside = X < xc * (1 - 1e-9)
-    h_c = model.mesh_options.cusp_size * xc
-    return edge_intensity_fit(xc - X[inside], t[inside], window[0] * h_c, window[1] * xc)[0]
+    return edge_intensity_fit(s[w], t[w], -np.inf, np.inf)[0]
+
+
+def edge_intensity_functional(model, *, window: tuple[float, float] = (3.0, 0.2)) -> np.ndarray:
+    """The vector ``a`` (over the u_x DOFs) with ``K = a . R``, R the residual: K of
+    :func:`edge_intensity` is linear in the residual, which is what a bordered Newton solve for
+    ``K = 0`` needs."""
+    s, w = _edge_window(model, window)
+    a = np.column_stack([s[w] ** -0.5, s[w] ** 0.5, s[w] ** 1.5])
+    weights = np.zeros(s.size)
+    weights[w] = np.linalg.pinv(a)[0]
+    return model.contact.traction_functional_of_nodes(weights)
 
 
 @dataclass

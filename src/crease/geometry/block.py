@@ -14,8 +14,9 @@ is split at ``X_C`` (the reference length of the fold):
 The fold solution (SP) maps the reference corner T (90 degrees) onto a straight line (180 degrees):
 the ``fold`` edge goes onto the symmetry line above T, the ``axis`` stays below it. The mesh is graded
 towards both singular points: element size ``tip_size * X_C`` at T (bounded F, logarithmic pressure)
-and ``cusp_size * X_C`` at C (the cusp, ``y ~ x^(2/3)``); ``fold_size * X_C`` along T-C and along the
-free surface out to ``surface_band * X_C`` beyond C; netgen's ``grading`` in between.
+and ``cusp_size * X_C`` at C (the cusp, ``y ~ x^(2/3)``); ``fold_size * X_C`` along T-C; an isotropic
+layer of elements of size ``layer_size * X_C`` under the whole top surface; netgen's ``grading`` in
+between.
 """
 
 from __future__ import annotations
@@ -60,21 +61,47 @@ class BlockDomain:
 
 
 def block_mesh(domain: BlockDomain, *, tip_size: float = 1e-3, cusp_size: float = 1e-6,
-               fold_size: float = 0.05, surface_band: float = 1.0, max_size: float = 0.1,
-               grading: float = 0.25) -> ngs.Mesh:
-    """Mesh of the half-block; ``tip_size``, ``cusp_size``, ``fold_size``, ``surface_band`` in units of X_C,
-    ``max_size`` in units of H."""
+               fold_size: float = 0.05, layer_size: float = 0.05, layer_depth: float = 0.2,
+               layer_width: float = 10.0, max_size: float = 0.1, grading: float = 0.25) -> ngs.Mesh:
+    """Mesh of the half-block; ``tip_size``, ``cusp_size``, ``fold_size``, ``layer_size``, ``layer_depth``
+    and ``layer_width`` in units of X_C, ``max_size`` in units of H.
+
+    The top is covered out to ``layer_width * X_C`` (at most the half-width) by a layer
+    ``layer_depth * X_C`` deep meshed isotropically at ``layer_size * X_C``. Why (docs/crease.md, items 5-11): next to the crease the free surface is
+    compressed below the Maxwell stretch, and where the surface elements grow (the end of a refined band
+    along the edge) it creased at the mesh scale and every solve stopped there; with the layer the fold
+    follows the compression through K = 0.
+    """
     domain.validate()
     xc, w, d = domain.fold_reference_length, domain.half_width, domain.depth
-    xs = min(xc * (1.0 + surface_band), 0.5 * (xc + w))
+    dl = layer_depth * xc
+    xl = min(layer_width * xc, w)
+    if not 0.0 < dl < 0.5 * d:
+        raise ConfigError(f"block: the surface layer depth {dl:g} must be in (0, D/2)")
+    if not xl > xc:
+        raise ConfigError(f"block: the surface layer must reach beyond C (layer width {xl:g} <= X_C {xc:g})")
     wp = occ.WorkPlane()
-    wp.MoveTo(0, -d).LineTo(w, -d, "bottom").LineTo(w, 0, "wall").LineTo(xs, 0, "top")
-    wp.LineTo(xc, 0, "top").LineTo(0, 0, "fold").LineTo(0, -d, "axis")
-    face = wp.Face()
-    for edge in face.edges:
-        if edge.name == "fold" or (edge.name == "top" and edge.center.x < xs):
+    wp.MoveTo(0, -d).LineTo(w, -d, "bottom").LineTo(w, 0, "wall")
+    if xl < w:
+        wp.LineTo(xl, 0, "top").LineTo(xl, -dl)
+    else:
+        wp.LineTo(w, -dl, "wall")
+    wp.LineTo(0, -dl).LineTo(0, -d, "axis")
+    body = wp.Face()
+    wp = occ.WorkPlane()
+    wp.MoveTo(0, -dl).LineTo(xl, -dl)
+    if xl < w:
+        wp.LineTo(xl, 0)
+    else:
+        wp.LineTo(w, 0, "wall")
+    wp.LineTo(xc, 0, "top").LineTo(0, 0, "fold").LineTo(0, -dl, "axis")
+    layer = wp.Face()
+    layer.maxh = layer_size * xc
+    shape = occ.Glue([body, layer])
+    for edge in shape.edges:
+        if edge.name == "fold":
             edge.maxh = fold_size * xc
-    face.vertices.Nearest((0.0, 0.0, 0.0)).maxh = tip_size * xc
-    face.vertices.Nearest((xc, 0.0, 0.0)).maxh = cusp_size * xc
-    geo = occ.OCCGeometry(face, dim=2)
+    shape.vertices.Nearest((0.0, 0.0, 0.0)).maxh = tip_size * xc
+    shape.vertices.Nearest((xc, 0.0, 0.0)).maxh = cusp_size * xc
+    geo = occ.OCCGeometry(shape, dim=2)
     return ngs.Mesh(geo.GenerateMesh(maxh=max_size, grading=grading))

@@ -1,0 +1,196 @@
+"""The ``crease fold`` job: equilibrium creases of the compressed block, their observables and fits, and
+the run directory (config.toml, branch.nc, fields/, figures/crease.png, summary.json last).
+
+Lengths in units of the block size H, stresses in mu, energies in mu H^2 (whole block, both halves).
+The natural parameter of the crease branch is the reference fold length X_C (``solve_crease``); a
+requested fold length L or compression lambda is reached by a secant iteration on X_C, each iterate
+carried from the previous one by the similarity map (``rescaled_crease``).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+import xarray as xr
+
+from crease import io
+from crease.crease_block import CreaseConfig, CreaseModel, rescaled_crease, solve_crease
+from crease.errors import ConvergenceError
+from crease.fold import edge_intensity, fold_observables
+from crease.theory.fits import fit_fold_length, fit_power_law
+
+log = logging.getLogger(__name__)
+
+FOLD_PER_REFERENCE = 0.857  # L / X_C measured at the equilibrium crease (X_C = 0.05 H), a first guess
+DEFAULT_FOLD_LENGTH = 1.0 / 320.0  # the paper's Fig. 4: a block about 320 L
+
+
+def crease_state(model: CreaseModel) -> dict:
+    """Observables of one solved crease (docs/crease.md): scalars and the profile/traction arrays."""
+    ob = fold_observables(model)
+    metrics = model.contact_metrics()
+    o = np.argsort(ob.profile_x)
+    t = np.argsort(ob.traction_distance)
+    return {
+        "stretch": model.stretch, "fold_length": ob.fold_length,
+        "fold_reference_length": model.domain.fold_reference_length,
+        "energy": model.energy(), "energy_difference": model.energy_difference(),
+        "y_T": ob.y_T, "y_C": ob.y_C, "edge_intensity": edge_intensity(model),
+        "max_penetration": metrics.max_penetration, "max_tension": metrics.max_tension,
+        "complementarity": metrics.complementarity, "dofs": model.ndof,
+        "profile_x": ob.profile_x[o], "profile_y": ob.profile_y[o],
+        "traction_distance": ob.traction_distance[t], "traction": ob.traction[t],
+    }
+
+
+def cusp_fits(profile_x, profile_y, traction_distance, traction) -> dict:
+    """Free power laws y = A x^n above C (``fits.cusp``, a from y = (a x)^n) and t = B s^m along T-C
+    (``fits.traction``), each with the decades over which it holds within 1 % (3 % for the traction)."""
+    cusp = fit_power_law(profile_x, profile_y, rtol=0.01)
+    s, t = np.asarray(traction_distance), np.asarray(traction)
+    ok = (s > 0) & np.isfinite(t) & (t > 0)
+    trac = fit_power_law(s[ok], t[ok], rtol=0.03)
+    return {
+        "cusp": {"exponent": cusp.exponent, "exponent_err": cusp.exponent_err, "decades": cusp.decades,
+                 "a": cusp.prefactor ** (1.0 / cusp.exponent), "prefactor": cusp.prefactor,
+                 "x_min": cusp.fit_x_min, "x_max": cusp.fit_x_max, "rtol": 0.01},
+        "traction": {"exponent": trac.exponent, "exponent_err": trac.exponent_err, "decades": trac.decades,
+                     "prefactor": trac.prefactor, "s_min": trac.fit_x_min, "s_max": trac.fit_x_max,
+                     "rtol": 0.03},
+    }
+
+
+def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: int = 8) -> CreaseModel:
+    """Rescale the crease (X_C) until ``value(model) = target`` (secant in ln X_C)."""
+    x0, f0 = math.log(model.domain.fold_reference_length), value(model) - target
+    if abs(f0) <= tol:
+        return model
+    x1 = x0 + (0.1 if f0 < 0 else -0.1) * (1 if value is _fold_length else -1)
+    for _ in range(max_iter):
+        model = rescaled_crease(model, math.exp(x1))
+        f1 = value(model) - target
+        log.info("secant: X_C = %.6g, residual %.3e", math.exp(x1), f1)
+        if abs(f1) <= tol:
+            return model
+        if f1 == f0:
+            break
+        x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
+    raise ConvergenceError(f"crease: no fold length found for the target {target:g} (last residual {f1:.3e})",
+                           reason="fold secant")
+
+
+def _fold_length(model: CreaseModel) -> float:
+    return fold_observables(model).fold_length
+
+
+def _stretch(model: CreaseModel) -> float:
+    return model.stretch
+
+
+def _dataset(records: list[dict]) -> xr.Dataset:
+    units = {"stretch": "1", "fold_length": "H", "fold_reference_length": "H", "energy": "mu H^2",
+             "energy_difference": "mu H^2", "y_T": "H", "y_C": "H", "edge_intensity": "mu H^1/2",
+             "max_penetration": "H", "max_tension": "mu", "complementarity": "1", "dofs": "1"}
+    arrays = {"profile_x": ("profile", "H"), "profile_y": ("profile", "H"),
+              "traction_distance": ("contact", "H"), "traction": ("contact", "mu")}
+    data = {k: ("step", np.array([r[k] for r in records], dtype=float), {"units": u}) for k, u in units.items()}
+    for k, (dim, u) in arrays.items():
+        n = max(len(r[k]) for r in records)
+        a = np.full((len(records), n), np.nan)
+        for i, r in enumerate(records):
+            a[i, :len(r[k])] = r[k]
+        data[k] = (("step", dim), a, {"units": u})
+    ds = xr.Dataset(data, coords={"step": np.arange(len(records))})
+    ds["profile_x"].attrs["description"] = "free surface above C: x from the symmetry line"
+    ds["profile_y"].attrs["description"] = "free surface above C: y from C, up positive"
+    ds["traction_distance"].attrs["description"] = "distance to C along the fold (deformed)"
+    ds["traction"].attrs["description"] = "normal contact traction, Cauchy, compressive positive"
+    ds.attrs.update(kind="fold", geometry="plane", length_unit="H", stress_unit="mu")
+    return ds
+
+
+def _save_fields(model: CreaseModel, fields) -> None:
+    """The deformed mesh with the solid pressure (for figures: npz; for ParaView: vtu)."""
+    import ngsolve as ngs
+
+    fields.mkdir(exist_ok=True)
+    mesh = model.mesh
+    ux, uy, p = model.state.components
+    X = np.array([v.point for v in mesh.vertices])
+    pts = mesh(X[:, 0], X[:, 1])
+    x = X[:, 0] + np.array(ux(pts)).ravel()
+    y = X[:, 1] + np.array(uy(pts)).ravel()
+    tris = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngs.VOL)], dtype=int)
+    path = fields / "crease_mesh.npz"
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, X=X[:, 0], Y=X[:, 1], x=x, y=y, triangles=tris, pressure=np.array(p(pts)).ravel())
+    tmp.replace(path)
+    vtk = ngs.VTKOutput(mesh, coefs=[ngs.CF((ux, uy)), p], names=["displacement", "pressure"],
+                        filename=str(fields / "crease"), subdivision=0)
+    vtk.Do()
+
+
+def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
+    """Solve the crease(s) of ``config`` and write the run directory ``out``; returns the summary."""
+    import ngsolve as ngs
+
+    config.validate()
+    rd = io.RunDirectory.prepare(out)
+    ngs.SetNumThreads(threads)
+    io.write_toml_atomic(rd.config, config.to_dict())
+    t0 = time.perf_counter()
+    kw = dict(cusp_size=config.cusp_size, tip_size=config.tip_size, seed_stretch=config.seed_stretch)
+    records = []
+    if config.stretch is None and config.stretch_range is None:
+        target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
+        model = solve_crease(target / FOLD_PER_REFERENCE, **kw)
+        model = _secant(model, _fold_length, target, tol=1e-3 * target)
+        records.append(crease_state(model))
+    else:
+        if config.stretch is not None:
+            targets = [config.stretch]
+        else:
+            a, b, n = config.stretch_range
+            targets = list(np.linspace(a, b, n))
+        model = solve_crease(0.05, **kw)
+        for lam in targets:
+            log.info("crease at lambda = %.5f", lam)
+            model = _secant(model, _stretch, lam, tol=1e-6)
+            records.append(crease_state(model))
+    _save_fields(model, rd.fields)
+    ds = _dataset(records)
+    io.write_dataset_atomic(rd.branch, ds)
+    # fits and the figure read the saved branch, as any later analysis would
+    ds = io.read_dataset(rd.branch)
+    last = ds.isel(step=-1)
+    fits = cusp_fits(last.profile_x.values[np.isfinite(last.profile_x.values)],
+                     last.profile_y.values[np.isfinite(last.profile_y.values)],
+                     last.traction_distance.values[np.isfinite(last.traction_distance.values)],
+                     last.traction.values[np.isfinite(last.traction_distance.values)])
+    if ds.sizes["step"] >= 3:
+        # L = c sqrt(H (lambda_0 - lambda)): the fold-length law with lambda_0 - lambda for d - d0
+        fl = fit_fold_length(-ds.stretch.values, ds.fold_length.values, 1.0)
+        fits["fold_length"] = {"c": fl.c, "c_err": fl.c_err, "stretch_0": -fl.d0, "stretch_0_err": fl.d0_err,
+                               "residual": fl.residual}
+    from crease.plots_crease import crease_figure
+
+    rd.figures.mkdir(exist_ok=True)
+    crease_figure(rd.path)
+    summary = {
+        "kind": "fold",
+        "stretch": float(last.stretch), "fold_length": float(last.fold_length),
+        "energy_difference": float(last.energy_difference),
+        "fits": fits,
+        "contact": {"max_penetration": float(ds.max_penetration.max()),
+                    "max_tension": float(ds.max_tension.max()),
+                    "complementarity": float(ds.complementarity.max())},
+        "mesh": {"dofs": int(last.dofs), "tip_size": config.tip_size, "cusp_size": config.cusp_size},
+        "units": {"length": "H", "stress": "mu", "energy": "mu H^2"},
+        "timing": {"wall_s": time.perf_counter() - t0},
+        "versions": io.versions(),
+    }
+    io.write_json_atomic(rd.summary, summary)
+    return summary
