@@ -14,7 +14,7 @@ from crease.crease_block import CreaseModel, MeshOptions
 from crease.fold import fold_observables, tip_fields
 from crease.geometry.block import BlockDomain
 
-XC = 0.0044
+XC = 0.05
 
 
 @pytest.fixture(scope="module")

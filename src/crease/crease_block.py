@@ -406,7 +406,7 @@ class CreaseConfig:
 
     Exactly one of ``stretch`` (the compression lambda, in (0, 1]), ``fold_length`` (L/H in (0, 0.1]) or
     ``stretch_range`` ((start, stop, n), a sweep along the crease branch) is given; ``fold_length`` is
-    the default (H/320, the paper's Fig. 4).
+    the default (H/25; the paper's Fig. 4 block is about 320 L, see crease.fold_job).
     """
 
     stretch: float | None = None
@@ -452,28 +452,53 @@ class CreaseConfig:
         return d
 
 
-def solve_crease(fold_reference_length: float, *, cusp_size: float = 1e-6, tip_size: float = 1e-3,
+COARSE_CUSP = 1e-2  # element size at C (units of X_C) for seeding, following and rescaling
+
+
+def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = 1e-3,
                  seed_stretch: float = 0.75) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
-    on a mesh graded to 1e-2 X_C at C, then refine C a decade at a time down to ``cusp_size``, each
-    state carried over and solved again (a singular C-field does not survive interpolation, the regular
-    K = 0 one does; the seeding itself fails on meshes graded below 1e-2 X_C, docs/crease.md)."""
-    coarse = max(cusp_size, 1e-2)
+    on a mesh graded to ``COARSE_CUSP * X_C`` at C, then ``refine_crease`` to ``cusp_size``."""
     model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        MeshOptions(tip_size=tip_size, cusp_size=coarse))
+                        MeshOptions(tip_size=tip_size, cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch)
     model.solve_equilibrium()
-    size = coarse
+    return refine_crease(model, cusp_size)
+
+
+def refine_crease(model: CreaseModel, cusp_size: float) -> CreaseModel:
+    """Refine the mesh at C a decade at a time down to ``cusp_size``, each state carried over and solved
+    again for K = 0. (The regular K = 0 field survives the interpolation; the seeding fails on meshes
+    graded below 1e-2 X_C, and a rescaling of an already refined state fails: docs/crease.md.)"""
+    size = model.mesh_options.cusp_size
     while size > cusp_size * (1 + 1e-9):
         size = max(size / 10.0, cusp_size)
-        model = model.carried_to(mesh_options=MeshOptions(tip_size=tip_size, cusp_size=size))
+        model = model.carried_to(mesh_options=MeshOptions(tip_size=model.mesh_options.tip_size, cusp_size=size))
     return model
 
 
-def rescaled_crease(model: CreaseModel, fold_reference_length: float) -> CreaseModel:
-    """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again)."""
-    scale = fold_reference_length / model.domain.fold_reference_length
-    return model.carried_to(BlockDomain(fold_reference_length=fold_reference_length), scale=scale)
+def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.1,
+                    depth: int = 4) -> CreaseModel:
+    """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again).
+
+    Taken in steps of at most ``max_ratio`` in X_C; a step that fails is halved (in ln X_C), ``depth``
+    times at most. (Measured from X_C = 0.05 H: steps of 10 % fail now and then, of 5 % not.)"""
+    x0, x1 = math.log(model.domain.fold_reference_length), math.log(fold_reference_length)
+    n = max(1, math.ceil(abs(x1 - x0) / math.log(max_ratio) - 1e-9))
+    for k in range(1, n + 1):
+        model = _rescale_step(model, math.exp(x0 + (x1 - x0) * k / n), depth)
+    return model
+
+
+def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
+    try:
+        return model.carried_to(BlockDomain(fold_reference_length=xc),
+                                scale=xc / model.domain.fold_reference_length)
+    except ConvergenceError:
+        if depth == 0:
+            raise
+    mid = math.sqrt(xc * model.domain.fold_reference_length)
+    return _rescale_step(_rescale_step(model, mid, depth - 1), xc, depth - 1)
 
 
 def run_fold(config: CreaseConfig, out, *, threads: int = 2) -> dict:

@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from crease import io
-from crease.crease_block import CreaseConfig, CreaseModel, rescaled_crease, solve_crease
+from crease.crease_block import COARSE_CUSP, CreaseConfig, CreaseModel, refine_crease, rescaled_crease, solve_crease
 from crease.errors import ConvergenceError
 from crease.fold import edge_intensity, fold_observables
 from crease.theory.fits import fit_fold_length, fit_power_law
@@ -25,7 +25,9 @@ from crease.theory.fits import fit_fold_length, fit_power_law
 log = logging.getLogger(__name__)
 
 FOLD_PER_REFERENCE = 0.857  # L / X_C measured at the equilibrium crease (X_C = 0.05 H), a first guess
-DEFAULT_FOLD_LENGTH = 1.0 / 320.0  # the paper's Fig. 4: a block about 320 L
+# The paper's Fig. 4 block is about 320 L; creases that small do not converge here yet (docs/crease.md,
+# "What is left"): the default is a fold of H/25, whose cusp is resolved over 5 decades in ~45 s.
+DEFAULT_FOLD_LENGTH = 0.04
 
 
 def crease_state(model: CreaseModel) -> dict:
@@ -142,12 +144,14 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     ngs.SetNumThreads(threads)
     io.write_toml_atomic(rd.config, config.to_dict())
     t0 = time.perf_counter()
-    kw = dict(cusp_size=config.cusp_size, tip_size=config.tip_size, seed_stretch=config.seed_stretch)
+    # the branch is followed on the coarse mesh at C; each reported state is refined from there
+    kw = {"cusp_size": COARSE_CUSP, "tip_size": config.tip_size, "seed_stretch": config.seed_stretch}
     records = []
     if config.stretch is None and config.stretch_range is None:
         target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
-        model = solve_crease(target / FOLD_PER_REFERENCE, **kw)
-        model = _secant(model, _fold_length, target, tol=1e-3 * target)
+        coarse = solve_crease(target / FOLD_PER_REFERENCE, **kw)
+        coarse = _secant(coarse, _fold_length, target, tol=1e-3 * target)
+        model = refine_crease(coarse, config.cusp_size)
         records.append(crease_state(model))
     else:
         if config.stretch is not None:
@@ -155,10 +159,11 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         else:
             a, b, n = config.stretch_range
             targets = list(np.linspace(a, b, n))
-        model = solve_crease(0.05, **kw)
+        coarse = solve_crease(0.05, **kw)
         for lam in targets:
             log.info("crease at lambda = %.5f", lam)
-            model = _secant(model, _stretch, lam, tol=1e-6)
+            coarse = _secant(coarse, _stretch, lam, tol=1e-6)
+            model = refine_crease(coarse, config.cusp_size)
             records.append(crease_state(model))
     _save_fields(model, rd.fields)
     ds = _dataset(records)

@@ -1,0 +1,84 @@
+"""The equilibrium crease of the compressed block (paper Fig. 4): cusp, traction, contact, fold length.
+
+One run of ``crease fold --fold-length 0.0429`` (reference fold X_C = 0.05 H, C graded to 1e-6 X_C,
+~17k DOFs, ~45 s) is shared by the tests of the run directory and of the two power laws; the fold
+length law uses a short branch of rescaled creases on the coarse mesh.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from crease import io
+from crease.crease_block import CreaseConfig, rescaled_crease, run_fold, solve_crease
+from crease.fold import edge_intensity, fold_observables
+from crease.theory.fits import fit_fold_length
+
+
+@pytest.fixture(scope="module")
+def crease_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("fold") / "run"
+    summary = run_fold(CreaseConfig(fold_length=0.0429), out, threads=2)
+    return out, summary
+
+
+def test_cusp_above_C_is_the_two_thirds_power_over_four_decades(crease_run):
+    _, s = crease_run
+    cusp = s["fits"]["cusp"]
+    assert cusp["exponent"] == pytest.approx(2.0 / 3.0, rel=0.01)
+    assert cusp["decades"] >= 4.0
+    assert cusp["a"] > 0
+
+
+def test_contact_traction_is_the_half_power_over_two_decades(crease_run):
+    _, s = crease_run
+    tr = s["fits"]["traction"]
+    assert tr["exponent"] == pytest.approx(0.5, rel=0.03)
+    assert tr["decades"] >= 2.0
+
+
+def test_signorini_conditions_hold(crease_run):
+    out, s = crease_run
+    assert s["contact"]["max_penetration"] < 1e-12
+    ds = io.read_dataset(out / "branch.nc")
+    # the traction along T-C reaches tens of mu near T; the largest tension is a discretisation
+    # remainder at C, four orders below it
+    assert s["contact"]["max_tension"] < 1e-3 * np.nanmax(ds.traction.values)
+    assert abs(float(ds.edge_intensity[-1])) < 1e-10
+
+
+def test_run_directory_is_complete_and_round_trips(crease_run):
+    out, s = crease_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary == json.loads(json.dumps(s))
+    ds = io.read_dataset(out / "branch.nc")
+    for name in ("stretch", "fold_length", "energy", "energy_difference", "profile_x", "profile_y",
+                 "traction", "traction_distance"):
+        assert "units" in ds[name].attrs
+    assert (out / "figures" / "crease.png").stat().st_size > 10_000
+    assert (out / "fields" / "crease_mesh.npz").exists()
+    # the fold length was requested and reached to 1e-3
+    assert float(ds.fold_length[-1]) == pytest.approx(0.0429, rel=2e-3)
+    # the compressed block is below the Maxwell stretch of a small crease, and the crease lowers E
+    assert 0.6 < summary["stretch"] < 0.646
+    assert summary["energy_difference"] < 0
+
+
+def test_fold_length_follows_the_square_root_law():
+    """L = c sqrt(H (lambda_0 - lambda)), and the crease vanishes at the Maxwell stretch of a small
+    crease in a half-space, lambda_0 ~ 0.646 (Hohlfeld & Mahadevan 2011; Hong, Zhao & Suo 2009)."""
+    model = solve_crease(0.05)
+    lam, L = [], []
+    for k in range(4):
+        if k:
+            model = rescaled_crease(model, 0.05 * 0.9**k)
+        assert abs(edge_intensity(model)) < 1e-10
+        lam.append(model.stretch)
+        L.append(fold_observables(model).fold_length)
+    lam, L = np.array(lam), np.array(L)
+    assert np.all(np.diff(lam) > 0)  # a shorter fold at a smaller compression
+    fit = fit_fold_length(-lam, L, 1.0)
+    lam0 = -fit.d0
+    assert lam0 == pytest.approx(0.646, abs=0.004)
+    assert fit.residual < 0.01 * L.min()
