@@ -1,9 +1,10 @@
 """The stability analysis finds a negative eigenvalue even when positive ones lie nearer zero.
 
-State: the homogeneously compressed block (no fold) at lambda = 0.56, past the plane-strain surface
-instability of the discretisation (the discrete flat block of this mesh loses stability between 0.60
-and 0.58, the continuum at Biot's 0.544). Measured spectrum nearest zero: -84.7, 9.1, 45.0 mu/H^2, so the
-two eigenvalues nearest zero are both positive and a nearest-to-zero search alone calls it stable.
+State: the homogeneously compressed block (no fold) at lambda = 0.545, just past the plane-strain
+surface instability of the discretisation (the discrete flat block of this mesh, with its isotropic
+surface layer, loses stability between 0.55 and 0.545; the continuum at Biot's 0.544). Measured: the
+four eigenvalues nearest zero are 0.76, 3.11, 7.01, 12.5 mu/H^2, all positive, while the lowest are
+-549, -258, -199 (mesh-scale surface modes): a nearest-to-zero search alone calls it stable.
 """
 
 import ngsolve as ngs
@@ -21,9 +22,9 @@ def _block(stretch):
 
 def test_negative_eigenvalue_beyond_the_nearest_ones_is_found():
     ngs.SetNumThreads(1)
-    report = StabilityAnalysis(_block(0.56), n_eigenvalues=2)()
+    report = StabilityAnalysis(_block(0.545), n_eigenvalues=2)()
     assert not report.stable
-    assert report.eigenvalues[0] < -50.0
+    assert report.eigenvalues[0] < -100.0
 
 
 def test_the_compressed_block_above_the_surface_instability_is_stable():

@@ -79,7 +79,8 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
             return model
         if f1 == f0:
             break
-        x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
+        # at most 20 % in X_C per iteration: a long secant step lands off the branch
+        x0, f0, x1 = x1, f1, x1 + float(np.clip(-f1 * (x1 - x0) / (f1 - f0), -0.2, 0.2))
     raise ConvergenceError(f"crease: no fold length found for the target {target:g} (last residual {f1:.3e})",
                            reason="fold secant")
 
@@ -162,7 +163,8 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         coarse = solve_crease(0.05, **kw)
         for lam in targets:
             log.info("crease at lambda = %.5f", lam)
-            coarse = _secant(coarse, _stretch, lam, tol=1e-6)
+            # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
+            coarse = _secant(coarse, _stretch, lam, tol=1e-4)
             model = refine_crease(coarse, config.cusp_size)
             records.append(crease_state(model))
     _save_fields(model, rd.fields)

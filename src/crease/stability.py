@@ -74,10 +74,11 @@ class StabilityAnalysis:
         order = np.argsort(vals)
         vals, vecs = vals[order], vecs[:, order]
         if vals[0] > 0:
-            # the eigenvalues nearest zero are all positive; a negative one further from zero than they
-            # are (after a jump onto an unstable branch) would be missed. The eigenvalue nearest
-            # -2 vals[-1] is negative if any lies in (-4 vals[-1], 0).
-            low, low_vec = sla.eigsh(K, k=1, M=self.mass, sigma=-2.0 * vals[-1], which="LM")
+            # The eigenvalues nearest zero are all positive; a negative one further from zero than they
+            # are would be missed (after a jump onto an unstable branch, or mesh-scale modes: measured
+            # -549 next to +0.76 on the compressed block, tests/test_stability.py). The eigenvalue
+            # nearest -100 vals[-1] is negative if any lies in (-200 vals[-1], 0).
+            low, low_vec = sla.eigsh(K, k=1, M=self.mass, sigma=-100.0 * vals[-1], which="LM")
             if low[0] < 0:
                 vals = np.concatenate([low, vals[:-1]])
                 vecs = np.column_stack([low_vec[:, 0], vecs[:, :-1]])
