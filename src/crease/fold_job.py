@@ -24,7 +24,10 @@ from crease.theory.fits import fit_fold_length, fit_power_law
 
 log = logging.getLogger(__name__)
 
-FOLD_PER_REFERENCE = 0.857  # L / X_C measured at the equilibrium crease (X_C = 0.05 H), a first guess
+# Every branch starts from the crease of this reference fold length (units of H): seeding and
+# following lambda to K = 0 work there; at some other X_C they fail (X_C = 0.0467 H: the fold could not
+# be followed below lambda = 0.680, docs/crease.md), while rescaling a solved crease in small steps works.
+SEED_REFERENCE_LENGTH = 0.05
 # The paper's Fig. 4 block is about 320 L; creases that small do not converge here yet (docs/crease.md,
 # "What is left"): the default is a fold of H/25, whose cusp is resolved over 5 decades in ~45 s.
 DEFAULT_FOLD_LENGTH = 0.04
@@ -70,7 +73,12 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
     x0, f0 = math.log(model.domain.fold_reference_length), value(model) - target
     if abs(f0) <= tol:
         return model
-    x1 = x0 + (0.1 if f0 < 0 else -0.1) * (1 if value is _fold_length else -1)
+    if value is _fold_length:
+        # L is nearly proportional to X_C (L/X_C = 0.857 at 0.05 H)
+        x1 = x0 + math.log(target / (f0 + target))
+    else:
+        # 10 % in X_C, in the direction that helps: lambda* falls as X_C grows
+        x1 = x0 + (-0.1 if f0 < 0 else 0.1)
     for _ in range(max_iter):
         model = rescaled_crease(model, math.exp(x1))
         f1 = value(model) - target
@@ -150,7 +158,7 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     records = []
     if config.stretch is None and config.stretch_range is None:
         target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
-        coarse = solve_crease(target / FOLD_PER_REFERENCE, **kw)
+        coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
         coarse = _secant(coarse, _fold_length, target, tol=1e-3 * target)
         model = refine_crease(coarse, config.cusp_size)
         records.append(crease_state(model))
@@ -160,7 +168,7 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         else:
             a, b, n = config.stretch_range
             targets = list(np.linspace(a, b, n))
-        coarse = solve_crease(0.05, **kw)
+        coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
         for lam in targets:
             log.info("crease at lambda = %.5f", lam)
             # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
