@@ -11,6 +11,13 @@ with M the L2 mass of the displacements; the multipliers carry no mass, so their
 infinite and shift-invert about omega = 0 (scipy ``eigsh``) finds only the constrained ones. omega
 has units of mu / ell^2; it crosses zero where the branch loses stability (a bifurcation, or a limit
 point of the volume-controlled path).
+
+Limitation (measured, session 2): shift-invert about zero returns the eigenvalues *nearest* zero. On the
+compressed block at lambda = 0.545 these are 0.76, 3.11, 7.01, 12.5 mu/H^2 while mesh-scale modes at
+-549, -258, -199 exist, so a state reached by a jump can be called stable when it is not. Along a
+continuation path an eigenvalue that crosses zero is caught as it passes near zero. A second solve with
+a far negative shift (tried) returned spurious negative values on stable furrow states, since the mass
+pencil is singular on the multipliers; it is not used.
 """
 
 from __future__ import annotations
@@ -73,15 +80,6 @@ class StabilityAnalysis:
         vals, vecs = sla.eigsh(K, k=self.k, M=self.mass, sigma=-1e-6, which="LM")
         order = np.argsort(vals)
         vals, vecs = vals[order], vecs[:, order]
-        if vals[0] > 0:
-            # The eigenvalues nearest zero are all positive; a negative one further from zero than they
-            # are would be missed (after a jump onto an unstable branch, or mesh-scale modes: measured
-            # -549 next to +0.76 on the compressed block, tests/test_stability.py). The eigenvalue
-            # nearest -100 vals[-1] is negative if any lies in (-200 vals[-1], 0).
-            low, low_vec = sla.eigsh(K, k=1, M=self.mass, sigma=-100.0 * vals[-1], which="LM")
-            if low[0] < 0:
-                vals = np.concatenate([low, vals[:-1]])
-                vecs = np.column_stack([low_vec[:, 0], vecs[:, :-1]])
         full = np.zeros(m.space.ndof)
         full[self.free] = vecs[:, 0]
         ux = full[self._ux_range.start:self._ux_range.stop]
