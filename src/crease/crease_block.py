@@ -10,8 +10,8 @@ same ``lambda`` is reported in ``mu H^2``, whole body (both halves).
 Formulation (docs/crease.md). The *reference* fold length ``X_C`` (the surface segment ``0 <= X <= X_C``
 that is in contact) is prescribed, so that the mesh is graded towards C where C actually is, and the
 compression ``lambda`` is the unknown: the contact on T-C is bilateral (``x = 0`` at every node of the
-segment, frictionless) and one extra equation fixes ``lambda``: the normal contact traction at C
-vanishes, ``t_h(C) = 0``. A bilateral contact that ends at a point has a square-root singular traction
+segment, frictionless) and one extra equation fixes ``lambda``: the edge intensity at C vanishes,
+``K = 0`` (``crease.fold.edge_intensity``, a fit of the contact traction next to C). A bilateral contact that ends at a point has a square-root singular traction
 ``K s^{-1/2}`` there (a punch edge, K of either sign); the equilibrium crease is the one with ``K = 0``
 (Signorini: ``K > 0`` means penetration beyond C, ``K < 0`` a tensile contact traction), which leaves
 the regular ``s^{1/2}`` traction and the ``s^{3/2}`` gap of the cusp. The resulting state is checked a
@@ -19,10 +19,11 @@ posteriori as a Signorini solution: the traction on T-C non-negative, no penetra
 (``crease.contact``). The extra equation is solved together with the equilibrium by a bordered Newton
 method (Schur complement of the scalar unknown).
 
-A prescribed ``lambda`` (``--stretch``) is reached by a secant iteration on ``X_C^2`` (nearly linear in
-``lambda`` near the vanishing point), each iterate a solve at prescribed ``X_C``. States are carried
-from one ``X_C`` (and mesh) to the next by the self-similarity of the crease: ``x_new(X) = s x_old(X/s)``
-with ``s = X_C,new / X_C,old``, exact for the homogeneous far field and for the scale-free fold.
+A prescribed ``lambda`` or ``L`` is reached by a secant iteration on ``ln X_C`` (``crease.fold_job``),
+each iterate a solve at prescribed ``X_C``. States are carried from one ``X_C`` (and mesh) to the next
+by the self-similarity of the crease: ``x_new(X) = s x_old(X/s)`` with ``s = X_C,new / X_C,old``, exact
+for the homogeneous far field and for the scale-free fold. The procedure (seed, follow, K = 0, refine,
+rescale) and why each step is there: docs/crease.md.
 """
 
 from __future__ import annotations
