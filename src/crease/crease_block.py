@@ -246,20 +246,17 @@ class CreaseModel:
                                        reason="fold solve")
             K.AssembleLinearization(vec)
             inv = K.mat.Inverse(nw._free_bits, inverse=self.options.inverse)
-            tmp.FV().NumPy()[:] = rf
-            out.data = inv * tmp
-            A = out.FV().NumPy().copy()
-            tmp.FV().NumPy()[:] = ew
-            out.data = K.mat * tmp
-            kew = out.FV().NumPy().copy()
-            kew_f = kew.copy()
+
+            def apply(op, v):
+                tmp.FV().NumPy()[:] = v
+                out.data = op * tmp
+                return out.FV().NumPy().copy()
+
+            A = apply(inv, rf)
+            kew_f = apply(K.mat, ew)
             kew_f[~free] = 0.0
-            tmp.FV().NumPy()[:] = kew_f
-            out.data = inv * tmp
-            B = out.FV().NumPy().copy()
-            tmp.FV().NumPy()[:] = a_full
-            out.data = K.mat * tmp
-            ka = out.FV().NumPy().copy()
+            B = apply(inv, kew_f)
+            ka = apply(K.mat, a_full)
             denom = float(ka @ (ew - B))
             dlam = -(g - float(ka @ A)) / denom
             du = -A - B * dlam + ew * dlam
