@@ -89,7 +89,7 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
             break
         # at most 20 % in X_C per iteration: a long secant step lands off the branch
         x0, f0, x1 = x1, f1, x1 + float(np.clip(-f1 * (x1 - x0) / (f1 - f0), -0.2, 0.2))
-    raise ConvergenceError(f"crease: no fold length found for the target {target:g} (last residual {f1:.3e})",
+    raise ConvergenceError(f"crease: no crease found for the target {target:g} (last residual {f1:.3e})",
                            reason="fold secant")
 
 
