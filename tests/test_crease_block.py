@@ -65,20 +65,70 @@ def test_run_directory_is_complete_and_round_trips(crease_run):
     assert summary["energy_difference"] < 0
 
 
-def test_fold_length_follows_the_square_root_law():
-    """L = c sqrt(H (lambda_0 - lambda)), and the crease vanishes at the Maxwell stretch of a small
-    crease in a half-space, lambda_0 ~ 0.646 (Hohlfeld & Mahadevan 2011; Hong, Zhao & Suo 2009)."""
-    model = solve_crease(0.05)
-    lam, L = [], []
-    for k in range(4):
+@pytest.fixture(scope="module")
+def coarse_crease():
+    """The crease every branch starts from: X_C = 0.05 H, C graded to 1e-2 X_C (seeded, K = 0)."""
+    return solve_crease(0.05)
+
+
+def test_killed_sweep_resumes_after_its_last_finished_step(coarse_crease, tmp_path, monkeypatch):
+    import crease.fold_job as fj
+
+    out = tmp_path / "sweep"
+    cfg = CreaseConfig(stretch_range=(0.628, 0.634, 2), cusp_size=1e-2)
+    monkeypatch.setattr(fj, "solve_crease", lambda *a, **k: coarse_crease)
+    calls = []
+
+    def killed_at_second(model, *a, **k):
+        calls.append(model.stretch)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # the run is killed while refining its second step
+        return model
+
+    monkeypatch.setattr(fj, "refine_crease", killed_at_second)
+    with pytest.raises(KeyboardInterrupt):
+        fj.run_fold_job(cfg, out, threads=2)
+    assert not (out / "summary.json").exists()
+    assert json.loads((out / "checkpoint" / "meta.json").read_text())["steps"] == 1
+
+    def no_seed(*a, **k):
+        raise AssertionError("a resumed sweep must not start the branch again")
+
+    monkeypatch.setattr(fj, "solve_crease", no_seed)
+    monkeypatch.setattr(fj, "refine_crease", lambda model, *a, **k: model)
+    summary = fj.run_fold_job(cfg, out, threads=2)
+    ds = io.read_dataset(out / "branch.nc")
+    np.testing.assert_allclose(ds.stretch.values, [0.628, 0.634], atol=1e-4)
+    assert float(ds.stretch[0]) == calls[0]  # the first step is the one saved before the kill
+    assert np.all(np.diff(ds.fold_length.values) < 0)
+    assert summary["stretch"] == pytest.approx(0.634, abs=1e-4)
+    assert not (out / "checkpoint").exists()
+
+
+def test_fold_length_follows_the_square_root_law_down_to_where_the_crease_vanishes(coarse_crease):
+    """L = c sqrt(H (lambda_0 - lambda)) on the branch from L = H/23 down to H/180, and the crease
+    vanishes at the Maxwell stretch of a small crease in a half-space, lambda_0 ~ 0.646 (Hong, Zhao &
+    Suo 2009; Hohlfeld & Mahadevan 2011). Landau: Delta E(L) = alpha (lambda - lambda_0) L^2 + beta L^4
+    has its minimum on that branch with Delta E = -beta L^4, so Delta E ~ -L^4 there."""
+    model = coarse_crease
+    lam, L, dE = [], [], []
+    for k in range(6):
         if k:
-            model = rescaled_crease(model, 0.05 * 0.9**k)
+            model = rescaled_crease(model, 0.05 / 1.5**k, max_ratio=1.5001)
         assert abs(edge_intensity(model)) < 1e-10
         lam.append(model.stretch)
         L.append(fold_observables(model).fold_length)
-    lam, L = np.array(lam), np.array(L)
+        dE.append(model.energy_difference())
+    lam, L, dE = np.array(lam), np.array(L), np.array(dE)
+    assert L.max() / L.min() > 7  # 0.043 H ... 0.0056 H
     assert np.all(np.diff(lam) > 0)  # a shorter fold at a smaller compression
     fit = fit_fold_length(-lam, L, 1.0)
     lam0 = -fit.d0
-    assert lam0 == pytest.approx(0.646, abs=0.004)
-    assert fit.residual < 0.01 * L.min()
+    assert lam0 == pytest.approx(0.646, abs=0.002)
+    # measured 0.290 (0.2886-0.3011 over sub-ranges of L = 0.0025-0.043 H, docs/crease.md)
+    assert fit.c == pytest.approx(0.29, rel=0.05)
+    # lambda carries a remeshing noise of ~2e-5, i.e. ~1.5 % of L at the smallest fold
+    assert fit.residual < 0.03 * L.min()
+    assert np.all(dE < 0)
+    slope = np.polyfit(np.log(L), np.log(-dE), 1)[0]
+    assert slope == pytest.approx(4.0, abs=0.2)

@@ -17,6 +17,9 @@ CREASE = [sys.executable, "-m", "crease.cli"]
     (["--fold-length", "0.2"], "--fold-length"),
     (["--stretch-range", "0.7", "1.2", "5"], "--stretch-range"),
     (["--stretch", "0.6", "--fold-length", "0.01"], "--fold-length"),
+    # no equilibrium crease exists above the stretch lambda_0 = 0.6474 at which it vanishes
+    (["--stretch", "0.66"], "lambda_0"),
+    (["--stretch-range", "0.63", "0.65", "3"], "lambda_0"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"

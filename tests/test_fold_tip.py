@@ -53,7 +53,8 @@ def test_fold_is_on_the_symmetry_line_at_round_off(seeded):
     m = seeded.contact_metrics()
     assert m.max_penetration < 1e-15
     ob = fold_observables(seeded)
-    assert ob.y_T < ob.y_C < 0.0
+    # heights in the frame of the fixed bottom (y = -H): the uncreased top is at H (1/lambda - 1)
+    assert ob.y_T < ob.y_C < seeded.domain.depth * (1.0 / seeded.stretch - 1.0)
     # fold length: stretch along the fold between 1/sqrt2 (at T) and ~lambda (at C)
     assert 0.6 * XC < ob.fold_length < 0.8 * XC
 

@@ -32,6 +32,7 @@ import logging
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import ngsolve as ngs
@@ -133,10 +134,11 @@ class CreaseModel:
         self.vec[self.wall_bubbles] = 0.0
 
     def set_homogeneous(self, stretch: float) -> None:
-        """The uncreased state: x = lambda X, y = Y / lambda, p = mu / lambda^2 (zero top traction)."""
+        """The uncreased state: x = lambda X, y = -D + (Y + D)/lambda (the bottom stays at y = -D),
+        p = mu / lambda^2 (zero top traction)."""
         ux, uy, p = self.state.components
         ux.Set((stretch - 1) * ngs.x)
-        uy.Set((1 / stretch - 1) * ngs.y)
+        uy.Set((1 / stretch - 1) * (ngs.y + self.domain.depth))
         p.Set(self.material.mu / stretch**2)
         self.set_stretch(stretch)
 
@@ -154,6 +156,38 @@ class CreaseModel:
     def contact_metrics(self) -> ContactMetrics:
         return self.contact.metrics(self.vec, self.residual(), self.domain.fold_reference_length)
 
+    # --- saving and restoring a solved state (checkpoints) -----------------------------------------
+    def save_state(self, path) -> None:
+        """Write the state, the compression and what rebuilds the mesh to ``path`` (npz, atomically)."""
+        from dataclasses import asdict
+
+        from crease import io
+
+        d = self.domain
+        meta = {"fold_reference_length": d.fold_reference_length, "half_width": d.half_width,
+                "depth": d.depth, "stretch": self.stretch, "ndof": self.ndof,
+                "surface_tension": float(self.surface_tension.Get()), **asdict(self.mesh_options)}
+        io._atomic_write(Path(path), lambda p: np.savez(open(p, "wb"), vec=self.vec,
+                                                        **{k: np.asarray(v) for k, v in meta.items()}))
+
+    @classmethod
+    def load_state(cls, path, **kwargs) -> "CreaseModel":
+        """The model saved by ``save_state``: the same mesh is rebuilt (netgen is deterministic; the DOF
+        count is checked) and the state restored."""
+        with np.load(path) as f:
+            meta = {k: f[k].item() for k in f.files if k != "vec"}
+            vec = f["vec"].copy()
+        mo = MeshOptions(**{k: meta[k] for k in MeshOptions.__dataclass_fields__})
+        domain = BlockDomain(fold_reference_length=meta["fold_reference_length"],
+                             half_width=meta["half_width"], depth=meta["depth"])
+        model = cls(domain, mo, surface_tension=meta["surface_tension"], **kwargs)
+        if model.ndof != meta["ndof"] or vec.size != model.ndof:
+            raise ConvergenceError(f"crease state {path}: the rebuilt mesh has {model.ndof} DOFs, the saved "
+                                   f"state {vec.size}", reason="checkpoint")
+        model.vec[:] = vec
+        model.stretch = float(meta["stretch"])
+        return model
+
     # --- the fold as a bilateral contact ---------------------------------------------------------
     def _fold_fixed(self) -> np.ndarray:
         self.contact.set_active(self.fold_nodes)
@@ -162,7 +196,7 @@ class CreaseModel:
     def seed(self, stretch: float = 0.75, steps: int = 10) -> None:
         """A first creased state: from the homogeneous state at ``stretch``, move the fold surface (both
         components) along straight lines onto the symmetry line, ``(lambda X, 0) -> (0, y_T + X/sqrt2)``
-        with ``y_T = -X_C/sqrt2``, then release its tangential motion (frictionless contact).
+        with ``y_T`` the homogeneous top lowered by ``X_C/sqrt2``, then release its tangential motion (frictionless contact).
 
         Why this path (docs/crease.md): pushing only the x-component leaves the corner T at 90 degrees
         in the limit and Newton stalls; the fold must be seeded at a compression above the creasing
@@ -177,7 +211,8 @@ class CreaseModel:
         fy = cy.fixed_dofs()
         target = self.vec.copy()
         self.contact.impose(target)
-        y_t = -xc / math.sqrt(2.0)
+        # u_y of T: the homogeneous top, lowered by X_C/sqrt2 (the fold solution's T for a fold of X_C)
+        y_t = self.domain.depth * (1.0 / stretch - 1.0) - xc / math.sqrt(2.0)
         target[cy.vertex_dofs[self.fold_nodes] + cy.offset] = y_t + cy.vertex_X[self.fold_nodes] / math.sqrt(2.0)
         nfold = int(self.fold_nodes.sum())
         target[fy[nfold:]] = 0.0
@@ -317,19 +352,21 @@ class CreaseModel:
         return float(tv[self.cusp_vertex])
 
     def carried_to(self, domain: BlockDomain | None = None, mesh_options: MeshOptions | None = None,
-                   *, scale: float = 1.0) -> "CreaseModel":
+                   *, scale: float = 1.0, stretch_guess: float | None = None) -> "CreaseModel":
         """A model on a new mesh (finer at C, or for another fold length) whose state is this one carried
-        over by the similarity map (``transfer_state``) and solved again for ``K = 0``."""
+        over by the similarity map (``transfer_state``) and solved again for ``K = 0``.
+
+        With ``stretch_guess`` the carried state is also compressed homogeneously to that stretch
+        (``transfer_state``). Why: at the old lambda a smaller crease has K != 0, and the singular
+        traction at C stalls the first Newton solve (X_C 0.045 -> 0.0405 H: residual stuck at 2e-5 at C);
+        from the old lambda the bordered solve must change lambda by ~1e-3 at once, and its line search
+        stalls too (0.0429 -> 0.0407 H). Near the predicted lambda, K is small and the bordered solve
+        converges in 4 iterations."""
         new = CreaseModel(domain or self.domain, mesh_options or self.mesh_options, self.material,
                           self.options)
-        transfer_state(self, new, scale)
-        new.stretch = self.stretch
-        fx = new._fold_fixed()
-        target = new.vec.copy()
-        new.contact.impose(target)
-        new.vec[fx] = target[fx]
-        new.newton.set_fixed(fx)
-        new.newton.solve()
+        transfer_state(self, new, scale, stretch=stretch_guess)
+        # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever the
+        # guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
         new.solve_fold(intensity_target=0.0)
         return new
 
@@ -349,27 +386,52 @@ def _node_points(space, mesh):
     return verts, vdofs, ev, mids, edofs
 
 
-def transfer_state(old: CreaseModel, new: CreaseModel, scale: float) -> None:
-    """Set ``new``'s state from ``old``'s by the similarity map ``x_new(X) = s x_old(X/s)``, ``s = scale``.
+def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch: float | None = None) -> None:
+    """Set ``new``'s state from ``old``'s, for a crease scaled by ``s = scale`` at the compression
+    ``stretch`` (default: the old one).
 
-    Points mapped outside the old domain are continued with the homogeneous far field
-    ``diag(lambda, 1/lambda)``. The pressure is carried unchanged, ``p_new(X) = p_old(X/s)``.
+    The old state is split into the homogeneous compression about the bottom on the axis,
+    ``H(X) = (lambda X, -D + (Y + D)/lambda)``, and the crease's own field ``delta = x - H(X)``. The new
+    state is ``H_new(X) + w s delta_old(X/s) + (1 - w) s delta_old(X)``:
+
+    * near T (``|X| < R1``, ``w = 1``) the similarity map: the fold and the cusp are scale-free;
+    * far from it (``|X| > R2``, ``w = 0``) the old far field with its amplitude scaled by ``s``: far away
+      the crease acts like a dislocation whose Burgers vector is ~L, and this field already satisfies
+      the wall and bottom conditions (the similarity map alone does not: it moved the bottom by
+      ``(1 - s) D (1/lambda - 1)`` and left a kink at ``Y = -sD`` that the first Newton steps had to
+      remove, exciting the soft surface modes next to C);
+    * a smooth window between. The pressure is carried the same way, about ``mu / lambda^2``.
+    For ``s = 1`` at the old stretch this is the interpolation of the old state.
     """
     s = float(scale)
     d = old.domain
-    lam = old.stretch
+    lam_o = old.stretch
+    lam_n = lam_o if stretch is None else float(stretch)
+    mu = old.material.mu
+    xc = max(d.fold_reference_length, new.domain.fold_reference_length)
+    r2 = min(0.25, 0.45 * min(s, 1.0) * min(d.half_width, d.depth))
+    r1 = min(3.0 * xc, 0.5 * r2)
     ux_o, uy_o, p_o = old.state.components
 
-    def phi(P):
-        Q = P / s
+    def crease_field(Q):
+        """delta_old (x, y) and the pressure perturbation at reference points Q (clipped to the domain)."""
         Qc = np.column_stack([np.clip(Q[:, 0], 0.0, d.half_width), np.clip(Q[:, 1], -d.depth, 0.0)])
         mp = old.mesh(Qc[:, 0], Qc[:, 1])
-        ux = np.array(ux_o(mp)).ravel()
-        uy = np.array(uy_o(mp)).ravel()
-        pp = np.array(p_o(mp)).ravel()
-        x = Qc[:, 0] + ux + lam * (Q[:, 0] - Qc[:, 0])
-        y = Qc[:, 1] + uy + (Q[:, 1] - Qc[:, 1]) / lam
-        return s * x - P[:, 0], s * y - P[:, 1], pp
+        dx = np.array(ux_o(mp)).ravel() + Qc[:, 0] * (1.0 - lam_o)
+        dy = np.array(uy_o(mp)).ravel() + (Qc[:, 1] + d.depth) * (1.0 - 1.0 / lam_o)
+        return dx, dy, np.array(p_o(mp)).ravel() - mu / lam_o**2
+
+    def phi(P):
+        rad = np.hypot(P[:, 0], P[:, 1])
+        t = np.clip((rad - r1) / (r2 - r1), 0.0, 1.0)
+        w = np.cos(0.5 * np.pi * t) ** 2
+        near, far = crease_field(P / s), crease_field(P)
+        dx = s * (w * near[0] + (1.0 - w) * far[0])
+        dy = s * (w * near[1] + (1.0 - w) * far[1])
+        dp = w * near[2] + (1.0 - w) * s * far[2]  # stresses: scale-free near T, ~ L/r far away
+        ux = dx + P[:, 0] * (lam_n - 1.0)
+        uy = dy + (P[:, 1] + new.domain.depth) * (1.0 / lam_n - 1.0)
+        return ux, uy, dp + mu / lam_n**2
 
     vec = new.vec
     verts, vdofs, ev, mids, edofs = _node_points(new.vx, new.mesh)
@@ -383,7 +445,7 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float) -> None:
     vec[off_y + vdofs_y] = uyv
     vec[off_y + edofs_y] = 8.0 * (0.5 * (uyv[ev[:, 0]] + uyv[ev[:, 1]]) - uym)
     vec[off_p + vdofs_p] = pv
-    new.set_stretch(lam)
+    new.set_stretch(lam_n)
     # the bottom keeps u_y = 0 exactly
     bottom = set()
     for el in new.mesh.Elements(ngs.BND):
@@ -395,6 +457,12 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float) -> None:
         if el.mat == "axis":
             axis.update(new.vx.GetDofNrs(el))
     vec[np.array(sorted(axis), dtype=int)] = 0.0
+
+
+# lambda_0 of the fold-length law L = c sqrt(H (lambda_0 - lambda)), the stretch at which the crease
+# vanishes (measured: 0.64742-0.64752 over L = 0.0025-0.043 H, docs/crease.md); the predictor of
+# rescaled_crease and the check of a requested stretch use it
+VANISHING_STRETCH = 0.6474
 
 
 # --- the job: configuration, run directory ------------------------------------------------------------
@@ -425,8 +493,14 @@ class CreaseConfig:
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 < v <= 1.0):
                 raise ConfigError(f"{name} must be in (0, 1] (got {v})")
 
+        def no_crease(v, name):
+            if v >= VANISHING_STRETCH:
+                raise ConfigError(f"{name}: no equilibrium crease at lambda >= {VANISHING_STRETCH} (the crease "
+                                  f"vanishes at lambda_0 = {VANISHING_STRETCH}; got {v})")
+
         if self.stretch is not None:
             stretch_ok(self.stretch, "--stretch")
+            no_crease(self.stretch, "--stretch")
         if self.fold_length is not None:
             v = self.fold_length
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 < v <= 0.1):
@@ -435,6 +509,7 @@ class CreaseConfig:
             a, b, n = self.stretch_range
             stretch_ok(a, "--stretch-range START")
             stretch_ok(b, "--stretch-range STOP")
+            no_crease(max(a, b), "--stretch-range")
             if not (isinstance(n, int) and n >= 2):
                 raise ConfigError(f"--stretch-range N must be an integer >= 2 (got {n})")
         for name, v, lo, hi in (("--tip-size", self.tip_size, 1e-6, 0.1), ("--cusp-size", self.cusp_size, 1e-9, 0.1)):
@@ -475,7 +550,7 @@ def refine_crease(model: CreaseModel, cusp_size: float) -> CreaseModel:
     return model
 
 
-def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.1,
+def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.25,
                     depth: int = 4) -> CreaseModel:
     """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again).
 
@@ -488,10 +563,19 @@ def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_rat
     return model
 
 
+
+
+def stretch_predictor(stretch: float, scale: float) -> float:
+    """lambda of the crease rescaled by ``scale`` in X_C, by the fold-length law:
+    ``lambda_0 - lambda ~ L^2 ~ X_C^2``."""
+    return VANISHING_STRETCH - (VANISHING_STRETCH - stretch) * scale**2
+
+
 def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
+    s = xc / model.domain.fold_reference_length
     try:
-        return model.carried_to(BlockDomain(fold_reference_length=xc),
-                                scale=xc / model.domain.fold_reference_length)
+        return model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,
+                                stretch_guess=stretch_predictor(model.stretch, s))
     except ConvergenceError:
         if depth == 0:
             raise

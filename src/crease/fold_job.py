@@ -17,7 +17,8 @@ import numpy as np
 import xarray as xr
 
 from crease import io
-from crease.crease_block import COARSE_CUSP, CreaseConfig, CreaseModel, refine_crease, rescaled_crease, solve_crease
+from crease.crease_block import (COARSE_CUSP, VANISHING_STRETCH, CreaseConfig, CreaseModel, refine_crease,
+                                 rescaled_crease, solve_crease)
 from crease.errors import ConvergenceError
 from crease.fold import edge_intensity, fold_observables
 from crease.theory.fits import fit_fold_length, fit_power_law
@@ -51,12 +52,19 @@ def crease_state(model: CreaseModel) -> dict:
     }
 
 
-def cusp_fits(profile_x, profile_y, traction_distance, traction) -> dict:
+def cusp_fits(step: xr.Dataset) -> dict:
     """Free power laws y = A x^n above C (``fits.cusp``, a from y = (a x)^n) and t = B s^m along T-C
-    (``fits.traction``), each with the decades over which it holds within 1 % (3 % for the traction)."""
-    cusp = fit_power_law(profile_x, profile_y, rtol=0.01)
-    s, t = np.asarray(traction_distance), np.asarray(traction)
-    ok = (s > 0) & np.isfinite(t) & (t > 0)
+    (``fits.traction``) of one step of a saved branch, each with the decades over which it holds within
+    1 % (3 % for the traction).
+
+    The profile is fitted for x <= L: the 2/3 cusp is the inner solution at C; the surface out to the
+    wall (thousands of points on the graded layer) would otherwise swamp the search for the window.
+    """
+    px, py = step.profile_x.values, step.profile_y.values
+    near = np.isfinite(px) & np.isfinite(py) & (px <= float(step.fold_length))
+    cusp = fit_power_law(px[near], py[near], rtol=0.01)
+    s, t = step.traction_distance.values, step.traction.values
+    ok = np.isfinite(s) & (s > 0) & np.isfinite(t) & (t > 0)
     trac = fit_power_law(s[ok], t[ok], rtol=0.03)
     return {
         "cusp": {"exponent": cusp.exponent, "exponent_err": cusp.exponent_err, "decades": cusp.decades,
@@ -74,11 +82,12 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
     if abs(f0) <= tol:
         return model
     if value is _fold_length:
-        # L is nearly proportional to X_C (L/X_C = 0.857 at 0.05 H)
+        # L is nearly proportional to X_C (L/X_C = 0.856)
         x1 = x0 + math.log(target / (f0 + target))
     else:
-        # 10 % in X_C, in the direction that helps: lambda* falls as X_C grows
-        x1 = x0 + (-0.1 if f0 < 0 else 0.1)
+        # the fold-length law: X_C^2 ~ lambda_0 - lambda
+        gap = (VANISHING_STRETCH - target) / max(VANISHING_STRETCH - (f0 + target), 1e-6)
+        x1 = x0 + 0.5 * math.log(min(max(gap, 0.25), 4.0))
     for _ in range(max_iter):
         model = rescaled_crease(model, math.exp(x1))
         f1 = value(model) - target
@@ -91,6 +100,41 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
         x0, f0, x1 = x1, f1, x1 + float(np.clip(-f1 * (x1 - x0) / (f1 - f0), -0.2, 0.2))
     raise ConvergenceError(f"crease: no crease found for the target {target:g} (last residual {f1:.3e})",
                            reason="fold secant")
+
+
+class _SweepCheckpoint:
+    """Resume data of a ``--stretch-range`` sweep: one npz per finished step (its record), the coarse
+    crease it was refined from (``CreaseModel.save_state``), and ``meta.json`` last."""
+
+    def __init__(self, path, config: CreaseConfig):
+        self.dir = path
+        self.config = config
+
+    def save(self, coarse: CreaseModel, records: list[dict]) -> None:
+        self.dir.mkdir(parents=True, exist_ok=True)
+        k = len(records) - 1
+        rec = {key: np.asarray(v) for key, v in records[-1].items()}
+        io._atomic_write(self.dir / f"step{k:04d}.npz", lambda p: np.savez(open(p, "wb"), **rec))
+        coarse.save_state(self.dir / "coarse.npz")
+        io.write_json_atomic(self.dir / "meta.json", {"config": self.config.to_dict(), "steps": k + 1})
+
+    def load(self) -> tuple[CreaseModel | None, list[dict]]:
+        """(coarse crease, finished records), or (None, []) if there is no checkpoint of this config."""
+        import json
+
+        meta = self.dir / "meta.json"
+        if not meta.exists():
+            return None, []
+        m = json.loads(meta.read_text())
+        if m["config"] != json.loads(json.dumps(io._jsonable(self.config.to_dict()))):
+            log.warning("checkpoint in %s is from another configuration: starting afresh", self.dir)
+            return None, []
+        records = []
+        for k in range(m["steps"]):
+            with np.load(self.dir / f"step{k:04d}.npz") as f:
+                records.append({key: (f[key] if f[key].ndim else f[key].item()) for key in f.files})
+        log.info("resuming the sweep after %d finished step(s)", len(records))
+        return CreaseModel.load_state(self.dir / "coarse.npz"), records
 
 
 def _fold_length(model: CreaseModel) -> float:
@@ -155,7 +199,7 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     t0 = time.perf_counter()
     # the branch is followed on the coarse mesh at C; each reported state is refined from there
     kw = {"cusp_size": COARSE_CUSP, "tip_size": config.tip_size, "seed_stretch": config.seed_stretch}
-    records = []
+    records, model = [], None
     if config.stretch is None and config.stretch_range is None:
         target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
         coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
@@ -168,24 +212,28 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         else:
             a, b, n = config.stretch_range
             targets = list(np.linspace(a, b, n))
-        coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
-        for lam in targets:
+        ckpt = _SweepCheckpoint(rd.checkpoint, config)
+        coarse, records = ckpt.load()
+        if coarse is None:
+            coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
+        for lam in targets[len(records):]:
             log.info("crease at lambda = %.5f", lam)
             # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
             coarse = _secant(coarse, _stretch, lam, tol=1e-4)
             model = refine_crease(coarse, config.cusp_size)
             records.append(crease_state(model))
+            ckpt.save(coarse, records)
+        if len(records) == len(targets) and model is None:
+            # every step was finished before a restart: the last refined state is rebuilt for the fields
+            model = refine_crease(coarse, config.cusp_size)
     _save_fields(model, rd.fields)
     ds = _dataset(records)
     io.write_dataset_atomic(rd.branch, ds)
     # fits and the figure read the saved branch, as any later analysis would
     ds = io.read_dataset(rd.branch)
     last = ds.isel(step=-1)
-    fits = cusp_fits(last.profile_x.values[np.isfinite(last.profile_x.values)],
-                     last.profile_y.values[np.isfinite(last.profile_y.values)],
-                     last.traction_distance.values[np.isfinite(last.traction_distance.values)],
-                     last.traction.values[np.isfinite(last.traction_distance.values)])
-    if ds.sizes["step"] >= 3:
+    fits = cusp_fits(last)
+    if ds.sizes["step"] >= 4:
         # L = c sqrt(H (lambda_0 - lambda)): the fold-length law with lambda_0 - lambda for d - d0
         fl = fit_fold_length(-ds.stretch.values, ds.fold_length.values, 1.0)
         fits["fold_length"] = {"c": fl.c, "c_err": fl.c_err, "stretch_0": -fl.d0, "stretch_0_err": fl.d0_err,
@@ -207,5 +255,9 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         "timing": {"wall_s": time.perf_counter() - t0},
         "versions": io.versions(),
     }
-    io.write_json_atomic(rd.summary, summary)
+    io.write_json_atomic(rd.summary, summary)  # last: its presence marks a finished run
+    if rd.checkpoint.exists():
+        import shutil
+
+        shutil.rmtree(rd.checkpoint)
     return summary

@@ -32,7 +32,7 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     px, py = ds.profile_x.values, ds.profile_y.values
     s, t = ds.traction_distance.values, ds.traction.values
     ok_p, ok_t = np.isfinite(px) & np.isfinite(py), np.isfinite(s) & np.isfinite(t)
-    fits = cusp_fits(px[ok_p], py[ok_p], s[ok_t], t[ok_t])
+    fits = cusp_fits(ds)
 
     fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10, 4.5))
     # (a) deformed state near the crease, both halves (mirror), coloured by p

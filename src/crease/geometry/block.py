@@ -15,8 +15,8 @@ The fold solution (SP) maps the reference corner T (90 degrees) onto a straight 
 the ``fold`` edge goes onto the symmetry line above T, the ``axis`` stays below it. The mesh is graded
 towards both singular points: element size ``tip_size * X_C`` at T (bounded F, logarithmic pressure)
 and ``cusp_size * X_C`` at C (the cusp, ``y ~ x^(2/3)``); ``fold_size * X_C`` along T-C; an isotropic
-layer of elements of size ``layer_size * X_C`` under the whole top surface; netgen's ``grading`` in
-between.
+layer under the whole top surface, of elements of size ``layer_size * X_C`` out to ``layer_width * X_C``
+and graded beyond (size and depth growing in proportion to X); netgen's ``grading`` in between.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import netgen.occ as occ
 import ngsolve as ngs
+from netgen.meshing import MeshingParameters
 
 from crease.errors import ConfigError
 
@@ -67,41 +68,62 @@ def block_mesh(domain: BlockDomain, *, tip_size: float = 1e-3, cusp_size: float 
     and ``layer_width`` in units of X_C, ``max_size`` in units of H.
 
     The top is covered out to ``layer_width * X_C`` (at most the half-width) by a layer
-    ``layer_depth * X_C`` deep meshed isotropically at ``layer_size * X_C``. Why (docs/crease.md, items 5-11): next to the crease the free surface is
-    compressed below the Maxwell stretch, and where the surface elements grow (the end of a refined band
-    along the edge) it creased at the mesh scale and every solve stopped there; with the layer the fold
-    follows the compression through K = 0.
+    ``layer_depth * X_C`` deep meshed isotropically at ``layer_size * X_C``, and from there to the wall by
+    a graded layer whose element size and depth grow in proportion to X. Why (docs/crease.md, items 5-12):
+    next to the crease the free surface is compressed, and where the surface elements grow abruptly (the
+    end of a refined band along the edge, or of a uniform layer) it creased at the mesh scale and every
+    solve stopped there.
     """
     domain.validate()
     xc, w, d = domain.fold_reference_length, domain.half_width, domain.depth
+    h0 = layer_size * xc
     dl = layer_depth * xc
     xl = min(layer_width * xc, w)
-    if not 0.0 < dl < 0.5 * d:
-        raise ConfigError(f"block: the surface layer depth {dl:g} must be in (0, D/2)")
+    # beyond xl the layer goes on to the wall, graded: element size h0 X / xl, depth dl X / xl
+    dw = dl * w / xl
+    if not 0.0 < dw < 0.5 * d:
+        raise ConfigError(f"block: the surface layer depth {dw:g} at the wall must be in (0, D/2)")
     if not xl > xc:
         raise ConfigError(f"block: the surface layer must reach beyond C (layer width {xl:g} <= X_C {xc:g})")
     wp = occ.WorkPlane()
-    wp.MoveTo(0, -d).LineTo(w, -d, "bottom").LineTo(w, 0, "wall")
+    wp.MoveTo(0, -d).LineTo(w, -d, "bottom").LineTo(w, -dw, "wall")
     if xl < w:
-        wp.LineTo(xl, 0, "top").LineTo(xl, -dl)
-    else:
-        wp.LineTo(w, -dl, "wall")
+        wp.LineTo(xl, -dl)
     wp.LineTo(0, -dl).LineTo(0, -d, "axis")
-    body = wp.Face()
+    faces = [wp.Face()]
     wp = occ.WorkPlane()
     wp.MoveTo(0, -dl).LineTo(xl, -dl)
-    if xl < w:
-        wp.LineTo(xl, 0)
-    else:
-        wp.LineTo(w, 0, "wall")
+    wp.LineTo(xl, 0) if xl < w else wp.LineTo(w, 0, "wall")
     wp.LineTo(xc, 0, "top").LineTo(0, 0, "fold").LineTo(0, -dl, "axis")
-    layer = wp.Face()
-    layer.maxh = layer_size * xc
-    shape = occ.Glue([body, layer])
+    inner = wp.Face()
+    inner.maxh = h0
+    faces.append(inner)
+    if xl < w:
+        wp = occ.WorkPlane()
+        wp.MoveTo(xl, -dl).LineTo(w, -dw).LineTo(w, 0, "wall").LineTo(xl, 0, "top").LineTo(xl, -dl)
+        faces.append(wp.Face())
+    shape = occ.Glue(faces)
     for edge in shape.edges:
         if edge.name == "fold":
             edge.maxh = fold_size * xc
     shape.vertices.Nearest((0.0, 0.0, 0.0)).maxh = tip_size * xc
     shape.vertices.Nearest((xc, 0.0, 0.0)).maxh = cusp_size * xc
     geo = occ.OCCGeometry(shape, dim=2)
-    return ngs.Mesh(geo.GenerateMesh(maxh=max_size, grading=grading))
+    mp = MeshingParameters(maxh=max_size, grading=grading)
+    # the graded part of the layer: element size h0 X / xl, on lines through its depth
+    n_lines = max(2, int(round(layer_depth / layer_size)))
+    x = xl
+    while x < w * (1 - 1e-12):
+        x1 = min(x * 1.25, w)
+        for k in range(n_lines + 1):
+            f = k / n_lines
+            mp.RestrictHLine(_pnt(x, -f * dl * x / xl), _pnt(x1, -f * dl * x1 / xl), h0 * x / xl)
+        x = x1
+    return ngs.Mesh(geo.GenerateMesh(mp=mp))
+
+
+def _pnt(x: float, y: float):
+    from netgen.meshing import Pnt
+
+    return Pnt(x, y, 0.0)
+
