@@ -71,6 +71,40 @@ def coarse_crease():
     return solve_crease(0.05)
 
 
+def test_fold_solution_at_T_is_approached_under_refinement(coarse_crease):
+    """(SP) is not imposed at T: as the mesh is refined there (1e-3 ... 1e-6 X_C, carried from the
+    coarse crease), the principal stretches near T go to sqrt2 and 1/sqrt2, the stretch along the fold
+    to 1/sqrt2, and p + (3/2) ln r becomes constant, down to a few elements from T."""
+    from crease.crease_block import MeshOptions
+    from crease.fold import tip_fields
+
+    xc = coarse_crease.domain.fold_reference_length
+    window = xc * np.logspace(-4, -3, 5)  # 100-1000 finest elements from T
+    angles = (np.pi / 8, np.pi / 4, 3 * np.pi / 8)
+    errors, model = [], coarse_crease
+    for tip in (1e-3, 1e-4, 1e-5, 1e-6):
+        if tip != model.mesh_options.tip_size:
+            model = model.carried_to(mesh_options=MeshOptions(tip_size=tip, cusp_size=1e-2))
+        assert abs(edge_intensity(model)) < 1e-10
+        e = []
+        for ang in angles:
+            st = tip_fields(model, window, angle=ang).stretches
+            e += [st[:, 0] / np.sqrt(2) - 1, st[:, 1] * np.sqrt(2) - 1]
+        errors.append(np.sqrt(np.mean(np.square(e))))
+    # measured RMS 0.37, 0.19, 0.016, 0.010 (largest single deviation on the finest mesh 2.7 %, the
+    # point-wise P2 gradient): the window is resolved from 1e-5 X_C on
+    assert errors[-1] < 0.015
+    assert errors[0] > 10 * errors[-1]
+    assert np.all(np.diff(errors) < 0)
+    tf = tip_fields(model, window, angle=np.pi / 4)
+    np.testing.assert_allclose(tf.fold_stretch, 1 / np.sqrt(2), rtol=0.02)
+    # the pressure: p changes by (3/2) ln 10^4 = 13.8 mu over 1e-5 ... 1e-1 X_C, p + (3/2) ln r by
+    # 0.07 mu (measured; 4.2, 1.6, 0.33 mu on the coarser meshes)
+    wide = tip_fields(model, xc * np.logspace(-5, -1, 9), angle=np.pi / 4)
+    assert np.ptp(wide.pressure) > 13.0
+    assert np.ptp(wide.log_offset) < 0.15
+
+
 def test_killed_sweep_resumes_after_its_last_finished_step(coarse_crease, tmp_path, monkeypatch):
     import crease.fold_job as fj
 

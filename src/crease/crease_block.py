@@ -478,7 +478,7 @@ class CreaseConfig:
     stretch: float | None = None
     fold_length: float | None = None
     stretch_range: tuple[float, float, int] | None = None
-    tip_size: float = 1e-3  # element size at T, units of the reference fold length X_C
+    tip_size: float = 1e-6  # element size at T, units of the reference fold length X_C
     cusp_size: float = 1e-6  # element size at C, units of X_C
     seed_stretch: float = 0.75
 
@@ -512,7 +512,7 @@ class CreaseConfig:
             no_crease(max(a, b), "--stretch-range")
             if not (isinstance(n, int) and n >= 2):
                 raise ConfigError(f"--stretch-range N must be an integer >= 2 (got {n})")
-        for name, v, lo, hi in (("--tip-size", self.tip_size, 1e-6, 0.1), ("--cusp-size", self.cusp_size, 1e-9, 0.1)):
+        for name, v, lo, hi in (("--tip-size", self.tip_size, 1e-9, 0.1), ("--cusp-size", self.cusp_size, 1e-9, 0.1)):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and lo <= v <= hi):
                 raise ConfigError(f"{name} must be in [{lo:g}, {hi:g}] (units of the reference fold length) (got {v})")
 
@@ -526,27 +526,32 @@ class CreaseConfig:
 
 
 COARSE_CUSP = 1e-2  # element size at C (units of X_C) for seeding, following and rescaling
+COARSE_TIP = 1e-3  # element size at T (units of X_C), the same
 
 
-def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = 1e-3,
+def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
                  seed_stretch: float = 0.75) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
-    on a mesh graded to ``COARSE_CUSP * X_C`` at C, then ``refine_crease`` to ``cusp_size``."""
+    on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
+    to ``cusp_size`` and ``tip_size``."""
     model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        MeshOptions(tip_size=tip_size, cusp_size=max(cusp_size, COARSE_CUSP)))
+                        MeshOptions(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch)
     model.solve_equilibrium()
-    return refine_crease(model, cusp_size)
+    return refine_crease(model, cusp_size, tip_size)
 
 
-def refine_crease(model: CreaseModel, cusp_size: float) -> CreaseModel:
-    """Refine the mesh at C a decade at a time down to ``cusp_size``, each state carried over and solved
-    again for K = 0. (The regular K = 0 field survives the interpolation; the seeding fails on meshes
-    graded below 1e-2 X_C, and a rescaling of an already refined state fails: docs/crease.md.)"""
-    size = model.mesh_options.cusp_size
-    while size > cusp_size * (1 + 1e-9):
-        size = max(size / 10.0, cusp_size)
-        model = model.carried_to(mesh_options=MeshOptions(tip_size=model.mesh_options.tip_size, cusp_size=size))
+def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None = None) -> CreaseModel:
+    """Refine the mesh at C (and at T) a decade at a time down to ``cusp_size`` (``tip_size``), each state
+    carried over and solved again for K = 0. (The regular K = 0 field survives the interpolation, and
+    near T the carried fold solution does; the seeding fails on meshes graded below 1e-2 X_C at C and
+    1e-3 X_C at T, docs/crease.md.)"""
+    mo = model.mesh_options
+    cusp, tip = mo.cusp_size, mo.tip_size
+    tip_size = tip if tip_size is None else tip_size
+    while cusp > cusp_size * (1 + 1e-9) or tip > tip_size * (1 + 1e-9):
+        cusp, tip = max(cusp / 10.0, cusp_size), max(tip / 10.0, tip_size)
+        model = model.carried_to(mesh_options=MeshOptions(tip_size=tip, cusp_size=cusp))
     return model
 
 

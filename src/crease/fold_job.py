@@ -17,8 +17,8 @@ import numpy as np
 import xarray as xr
 
 from crease import io
-from crease.crease_block import (COARSE_CUSP, VANISHING_STRETCH, CreaseConfig, CreaseModel, refine_crease,
-                                 rescaled_crease, solve_crease)
+from crease.crease_block import (COARSE_CUSP, COARSE_TIP, VANISHING_STRETCH, CreaseConfig, CreaseModel,
+                                 refine_crease, rescaled_crease, solve_crease)
 from crease.errors import ConvergenceError
 from crease.fold import edge_intensity, fold_observables
 from crease.theory.fits import fit_fold_length, fit_power_law
@@ -198,13 +198,13 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     io.write_toml_atomic(rd.config, config.to_dict())
     t0 = time.perf_counter()
     # the branch is followed on the coarse mesh at C; each reported state is refined from there
-    kw = {"cusp_size": COARSE_CUSP, "tip_size": config.tip_size, "seed_stretch": config.seed_stretch}
+    kw = {"cusp_size": COARSE_CUSP, "tip_size": COARSE_TIP, "seed_stretch": config.seed_stretch}
     records, model = [], None
     if config.stretch is None and config.stretch_range is None:
         target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
         coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
         coarse = _secant(coarse, _fold_length, target, tol=1e-3 * target)
-        model = refine_crease(coarse, config.cusp_size)
+        model = refine_crease(coarse, config.cusp_size, config.tip_size)
         records.append(crease_state(model))
     else:
         if config.stretch is not None:
@@ -220,12 +220,12 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
             log.info("crease at lambda = %.5f", lam)
             # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
             coarse = _secant(coarse, _stretch, lam, tol=1e-4)
-            model = refine_crease(coarse, config.cusp_size)
+            model = refine_crease(coarse, config.cusp_size, config.tip_size)
             records.append(crease_state(model))
             ckpt.save(coarse, records)
         if len(records) == len(targets) and model is None:
             # every step was finished before a restart: the last refined state is rebuilt for the fields
-            model = refine_crease(coarse, config.cusp_size)
+            model = refine_crease(coarse, config.cusp_size, config.tip_size)
     _save_fields(model, rd.fields)
     ds = _dataset(records)
     io.write_dataset_atomic(rd.branch, ds)
