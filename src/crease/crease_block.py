@@ -472,7 +472,7 @@ class CreaseConfig:
 
     Exactly one of ``stretch`` (the compression lambda, in (0, 1]), ``fold_length`` (L/H in (0, 0.1]) or
     ``stretch_range`` ((start, stop, n), a sweep along the crease branch) is given; ``fold_length`` is
-    the default (H/25; the paper's Fig. 4 block is about 320 L, see crease.fold_job).
+    the default (H/320, the paper's Fig. 4 block, see crease.fold_job).
     """
 
     stretch: float | None = None
@@ -555,12 +555,13 @@ def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None =
     return model
 
 
-def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.25,
+def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.5,
                     depth: int = 4) -> CreaseModel:
     """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again).
 
     Taken in steps of at most ``max_ratio`` in X_C; a step that fails is halved (in ln X_C), ``depth``
-    times at most. (Measured from X_C = 0.05 H: steps of 10 % fail now and then, of 5 % not.)"""
+    times at most. (Measured from X_C = 0.05 H down to 0.0029 H: steps of 10 % and of 50 % all converge,
+    3-7 bordered iterations each; docs/crease.md.)"""
     x0, x1 = math.log(model.domain.fold_reference_length), math.log(fold_reference_length)
     n = max(1, math.ceil(abs(x1 - x0) / math.log(max_ratio) - 1e-9))
     for k in range(1, n + 1):

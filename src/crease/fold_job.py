@@ -29,9 +29,9 @@ log = logging.getLogger(__name__)
 # following lambda to K = 0 work there; at some other X_C they fail (X_C = 0.0467 H: the fold could not
 # be followed below lambda = 0.680, docs/crease.md), while rescaling a solved crease in small steps works.
 SEED_REFERENCE_LENGTH = 0.05
-# The paper's Fig. 4 block is about 320 L; creases that small do not converge here yet (docs/crease.md,
-# "What is left"): the default is a fold of H/25, whose cusp is resolved over 5 decades in ~45 s.
-DEFAULT_FOLD_LENGTH = 0.04
+# The default is the paper's Fig. 4 block, H = 320 L (lambda = 0.6473, cusp over 5.2 decades,
+# ~100 s on 2 cores, docs/crease.md).
+DEFAULT_FOLD_LENGTH = 1.0 / 320.0
 
 
 def crease_state(model: CreaseModel) -> dict:
