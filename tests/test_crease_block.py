@@ -137,6 +137,7 @@ def test_killed_sweep_resumes_after_its_last_finished_step(coarse_crease, tmp_pa
     assert np.all(np.diff(ds.fold_length.values) < 0)
     assert summary["stretch"] == pytest.approx(0.634, abs=1e-4)
     assert not (out / "checkpoint").exists()
+    assert (out / "figures" / "branch.png").stat().st_size > 10_000
 
 
 def test_fold_length_follows_the_square_root_law_down_to_where_the_crease_vanishes(coarse_crease):

@@ -102,6 +102,13 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
                            reason="fold secant")
 
 
+def fold_length_fit(stretch, fold_length) -> dict:
+    """``L = c sqrt(H (lambda_0 - lambda))`` fitted to a branch (``fits.fold_length`` of the summary):
+    the paper's law ``L = c sqrt(ell (d - d0))`` with ``lambda_0 - lambda`` for ``d - d0``, H = 1."""
+    fl = fit_fold_length(-np.asarray(stretch), np.asarray(fold_length), 1.0)
+    return {"c": fl.c, "c_err": fl.c_err, "stretch_0": -fl.d0, "stretch_0_err": fl.d0_err, "residual": fl.residual}
+
+
 class _SweepCheckpoint:
     """Resume data of a ``--stretch-range`` sweep: one npz per finished step (its record), the coarse
     crease it was refined from (``CreaseModel.save_state``), and ``meta.json`` last."""
@@ -233,15 +240,14 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     ds = io.read_dataset(rd.branch)
     last = ds.isel(step=-1)
     fits = cusp_fits(last)
-    if ds.sizes["step"] >= 4:
-        # L = c sqrt(H (lambda_0 - lambda)): the fold-length law with lambda_0 - lambda for d - d0
-        fl = fit_fold_length(-ds.stretch.values, ds.fold_length.values, 1.0)
-        fits["fold_length"] = {"c": fl.c, "c_err": fl.c_err, "stretch_0": -fl.d0, "stretch_0_err": fl.d0_err,
-                               "residual": fl.residual}
-    from crease.plots_crease import crease_figure
+    from crease.plots_crease import branch_figure, crease_figure
 
+    if ds.sizes["step"] >= 4:
+        fits["fold_length"] = fold_length_fit(ds.stretch.values, ds.fold_length.values)
     rd.figures.mkdir(exist_ok=True)
     crease_figure(rd.path)
+    if ds.sizes["step"] >= 2:
+        branch_figure(rd.path)
     summary = {
         "kind": "fold",
         "stretch": float(last.stretch), "fold_length": float(last.fold_length),

@@ -87,3 +87,55 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     fig.savefig(path, dpi=150)
     plt.close(fig)
     return path
+
+
+def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
+    """Write ``figures/branch.png`` of a ``--stretch-range`` run: (a) the fold length against the
+    compression with the fit ``L = c sqrt(H (lambda_0 - lambda))`` (inset: L^2, a straight line ending at
+    lambda_0), (b) the energy difference ``-Delta E`` against L, log-log, with the slope-4 guide of the
+    Landau picture (docs/crease.md). Reads ``branch.nc``; the fit (4 steps or more) is made again from
+    it, as ``fits.fold_length`` of the summary was."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from crease.fold_job import fold_length_fit
+
+    run = Path(run)
+    ds = io.read_dataset(run / "branch.nc")
+    lam, L, dE = ds.stretch.values, ds.fold_length.values, ds.energy_difference.values
+    fit = fold_length_fit(lam, L) if lam.size >= 4 else None
+    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10, 4.2))
+    ax_a.plot(lam, L, "o", label="equilibrium creases")
+    ins = ax_a.inset_axes([0.1, 0.12, 0.4, 0.38])
+    ins.plot(lam, L**2, "o", ms=3)
+    if fit is not None:
+        lf = np.linspace(lam.min(), fit["stretch_0"], 100)
+        Lf = fit["c"] * np.sqrt(np.clip(fit["stretch_0"] - lf, 0.0, None))
+        ax_a.plot(lf, Lf, "r-", label=f"c = {fit['c']:.3f}, lambda_0 = {fit['stretch_0']:.5f}")
+        ins.plot(lf, Lf**2, "r-")
+    ins.set_title("L^2", fontsize=7)
+    ins.tick_params(labelsize=6)
+    ins.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+    ax_a.set_xlabel("compression lambda")
+    ax_a.set_ylabel("fold length L / H")
+    ax_a.legend(loc="upper right", fontsize=8)
+    ax_a.set_title("(a) fold length along the crease branch")
+    neg = dE < 0
+    ax_b.loglog(L[neg], -dE[neg], "o", label="-Delta E (creased - uncreased)")
+    if neg.sum() >= 1:
+        Lg = np.geomspace(L[neg].min(), L[neg].max(), 10)
+        i = int(np.argmax(L[neg]))
+        ax_b.loglog(Lg, -dE[neg][i] * (Lg / L[neg][i]) ** 4, "k--", lw=0.8, label="slope 4 (Landau)")
+    ax_b.set_xlabel("fold length L / H")
+    ax_b.set_ylabel("-Delta E / (mu H^2)")
+    ax_b.legend(fontsize=8)
+    ax_b.set_title("(b) energy of the crease")
+    fig.tight_layout()
+    path = Path(out) if out is not None else run / "figures" / "branch.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path
+
