@@ -81,12 +81,7 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ins2.loglog(sf, tr_["prefactor"] * sf ** tr_["exponent"], "r-")
     ins2.set_title(f"traction, m = {tr_['exponent']:.3f}", fontsize=7)
     ins2.tick_params(labelsize=6)
-    fig.tight_layout()
-    path = Path(out) if out is not None else run / "figures" / "crease.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return _save(fig, Path(out) if out is not None else run / "figures" / "crease.png")
 
 
 def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
@@ -132,10 +127,15 @@ def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ax_b.set_ylabel("-Delta E / (mu H^2)")
     ax_b.legend(fontsize=8)
     ax_b.set_title("(b) energy of the crease")
+    return _save(fig, Path(out) if out is not None else run / "figures" / "branch.png")
+
+
+
+def _save(fig, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
-    path = Path(out) if out is not None else run / "figures" / "branch.png"
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=150)
     plt.close(fig)
     return path
-
