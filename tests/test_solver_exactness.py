@@ -104,3 +104,25 @@ def test_reference_volume_and_zero_pressure_at_rest(geometry):
     NewtonSolver(m.lagrangian, m.state).solve()
     assert abs(m.inclusion_pressure) < 1e-10
     assert m.energy() == pytest.approx(0.0, abs=1e-12)
+
+
+def test_surface_layer_mesh_keeps_the_boundaries_and_its_element_size():
+    """The isotropic surface layer (``surface_layer``) is glued in: the named boundaries are those of
+    the plain mesh, and the elements are ``surface_size`` through the layer's whole depth."""
+    dom = InclusionDomain(radius=0.8, center_height=0.0, half_width=3.0)
+    plain = inclusion_mesh(dom, tip_size=0.01, surface_size=0.02, refine_width=0.4)
+    layered = inclusion_mesh(dom, tip_size=0.01, surface_size=0.02, refine_width=0.4, surface_layer=0.06)
+    for name in ("top", "axis", "wall", "bottom", "inclusion"):
+        lengths = [ngs.Integrate(1.0, m, definedon=m.Boundaries(name)) for m in (plain, layered)]
+        assert lengths[1] == pytest.approx(lengths[0], rel=1e-12)
+    # elements whose centroid lies in the lower half of the layer, away from the tip grading
+    P = np.array([v.point for v in layered.vertices])
+    h = dom.thickness
+    sizes = []
+    for el in layered.Elements(ngs.VOL):
+        q = P[[v.nr for v in el.vertices]]
+        c = q.mean(axis=0)
+        if 0.1 < c[0] < 0.3 and h - 0.06 < c[1] < h - 0.03:
+            sizes.append(max(np.linalg.norm(q[i] - q[j]) for i, j in ((0, 1), (1, 2), (2, 0))))
+    assert len(sizes) > 20
+    assert max(sizes) < 1.5 * 0.02  # without the layer they grow with depth at netgen's grading

@@ -45,6 +45,7 @@ class FurrowConfig:
     tip_size: float = 1e-3  # element size at the tip [ell]
     surface_size: float = 0.01  # element size along the surface near the axis [ell]
     refine_width: float = 0.5  # width of that refined surface band [ell]
+    surface_layer: float = 0.0  # depth of an isotropic layer under that band [ell]; 0: refined edge only
     max_curvature: float = 1e3  # stop when kappa * ell reaches it
     final_volume: float = 0.05  # stop when V / V0 reaches it
     initial_step: float = 0.02  # first decrement of V / V0
@@ -115,6 +116,8 @@ class FurrowConfig:
         need(finite(self.max_step) and 0 < self.max_step < 1, "max-step", "in (0, 1)", self.max_step)
         need(0 < self.min_step <= self.max_step, "min-step", f"in (0, max-step = {self.max_step:g}]",
              self.min_step)
+        need(finite(self.surface_layer) and 0 <= self.surface_layer < 0.5,
+             "surface-layer", "in [0, 0.5) (units of ell; 0 for none)", self.surface_layer)
         need(finite(self.refine_width) and 0 < self.refine_width <= 0.5 * self.half_width / self.gap,
              "refine-width", f"in (0, half-width/2 = {0.5 * self.half_width / self.gap:g}] (units of ell)",
              self.refine_width)

@@ -142,7 +142,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     t = time.perf_counter()
     domain = cfg.domain
     mesh = inclusion_mesh(domain, tip_size=cfg.tip_size, surface_size=cfg.surface_size,
-                          refine_width=cfg.refine_width, order=cfg.order)
+                          refine_width=cfg.refine_width, order=cfg.order, surface_layer=cfg.surface_layer)
     t_mesh = time.perf_counter() - t
     model = InclusionModel(mesh=mesh, domain=domain, geometry=cfg.geometry,
                            surface_tension=cfg.surface_tension_nd, wall_tension=cfg.wall_tension_nd,

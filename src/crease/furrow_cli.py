@@ -32,6 +32,7 @@ def furrow(
     max_steps: Optional[int] = typer.Option(None, help="Step budget."),
     max_step: Optional[float] = typer.Option(None, help="Largest decrement of V/V0 per step."),
     refine_width: Optional[float] = typer.Option(None, help="Width of the refined surface band [ell]."),
+    surface_layer: Optional[float] = typer.Option(None, help="Depth of an isotropic layer under that band [ell]."),
     follow_unstable: Optional[bool] = typer.Option(None, "--follow-unstable/--stop-on-instability",
                                                   help="Go on along the branch past a loss of stability."),
     out: Path = typer.Option(Path("runs/furrow"), help="Run directory."),
@@ -47,6 +48,7 @@ def furrow(
             surface_tension=surface_tension, wall_tension=wall_tension, half_width=half_width, center_height=center_height,
             tip_size=tip_size, surface_size=surface_size, max_curvature=max_curvature,
             final_volume=final_volume, max_steps=max_steps, max_step=max_step, refine_width=refine_width,
+            surface_layer=surface_layer,
             follow_unstable=follow_unstable)
         from crease.furrow import run_furrow
 

@@ -82,8 +82,12 @@ def inclusion_mesh(
     max_size: float | None = None,
     grading: float = 0.25,
     order: int = 2,
+    surface_layer: float = 0.0,
 ) -> ngs.Mesh:
-    """Mesh of the reference domain, curved to ``order`` on the inclusion wall (all sizes in ell)."""
+    """Mesh of the reference domain, curved to ``order`` on the inclusion wall (all sizes in ell).
+
+    With ``surface_layer > 0`` the refined band is an isotropic layer of that depth (elements of
+    ``surface_size`` all through it) instead of a refined edge whose elements grow into the gel."""
     domain.validate()
     w, h, r, c = domain.half_width, domain.thickness, domain.radius, domain.center_height
     xs = min(refine_width, 0.5 * w)
@@ -94,6 +98,13 @@ def inclusion_mesh(
     disk = occ.Circle((0, c), r).Face()
     disk.edges.name = "inclusion"
     shape = face - disk
+    if surface_layer > 0:
+        if not surface_layer < 0.5 * (h - (c + r)):
+            raise ConfigError(f"surface layer depth {surface_layer:g} must be below half the gap above the inclusion")
+        wl = occ.WorkPlane().MoveTo(0, h - surface_layer).LineTo(xs, h - surface_layer).LineTo(xs, h)
+        layer = wl.LineTo(0, h, "top").LineTo(0, h - surface_layer, "axis").Face()
+        layer.maxh = surface_size
+        shape = occ.Glue([shape - layer, layer])
     if inclusion_size is None:
         inclusion_size = min(0.05, 0.05 * r * math.pi)
     for edge in shape.edges:
