@@ -21,9 +21,10 @@ method (Schur complement of the scalar unknown).
 
 A prescribed ``lambda`` or ``L`` is reached by a secant iteration on ``ln X_C`` (``crease.fold_job``),
 each iterate a solve at prescribed ``X_C``. States are carried from one ``X_C`` (and mesh) to the next
-by the self-similarity of the crease: ``x_new(X) = s x_old(X/s)`` with ``s = X_C,new / X_C,old``, exact
-for the homogeneous far field and for the scale-free fold. The procedure (seed, follow, K = 0, refine,
-rescale) and why each step is there: docs/crease.md.
+by the self-similarity of the crease near T, ``delta_new(X) = s delta_old(X/s)`` for the crease's own field
+``delta`` with ``s = X_C,new / X_C,old``, joined to the far field scaled in amplitude
+(``transfer_state``), at the compression that the fold-length law predicts. The procedure (seed, follow,
+K = 0, refine, rescale) and why each step is there: docs/crease.md.
 """
 
 from __future__ import annotations
@@ -196,7 +197,8 @@ class CreaseModel:
     def seed(self, stretch: float = 0.75, steps: int = 10) -> None:
         """A first creased state: from the homogeneous state at ``stretch``, move the fold surface (both
         components) along straight lines onto the symmetry line, ``(lambda X, 0) -> (0, y_T + X/sqrt2)``
-        with ``y_T`` the homogeneous top lowered by ``X_C/sqrt2``, then release its tangential motion (frictionless contact).
+        with ``y_T`` the homogeneous top lowered by ``X_C/sqrt2``, then release its tangential motion
+        (frictionless contact).
 
         Why this path (docs/crease.md): pushing only the x-component leaves the corner T at 90 degrees
         in the limit and Newton stalls; the fold must be seeded at a compression above the creasing
@@ -567,8 +569,6 @@ def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_rat
     for k in range(1, n + 1):
         model = _rescale_step(model, math.exp(x0 + (x1 - x0) * k / n), depth)
     return model
-
-
 
 
 def stretch_predictor(stretch: float, scale: float) -> float:

@@ -28,6 +28,8 @@ def fold(
     from crease.crease_block import CreaseConfig, run_fold
 
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    # progress: the stages and the secant iterates of the job (a default run takes ~100 s)
+    logging.getLogger("crease.fold_job").setLevel(logging.INFO)
     try:
         cfg = CreaseConfig(stretch=stretch, fold_length=fold_length,
                            stretch_range=tuple(stretch_range) if stretch_range else None,
@@ -40,5 +42,8 @@ def fold(
     except ConvergenceError as exc:
         typer.echo(f"error: the crease solve did not converge ({exc}); see docs/crease.md", err=True)
         raise typer.Exit(1)
-    typer.echo(f"results: {out}/ (summary.json, branch.nc); max penetration "
-               f"{summary['contact']['max_penetration']:.2e}")
+    cusp = summary["fits"]["cusp"]
+    typer.echo(f"lambda = {summary['stretch']:.5f}, L = {summary['fold_length']:.4g} H, Delta E = "
+               f"{summary['energy_difference']:.3e} mu H^2; cusp exponent {cusp['exponent']:.4f} over "
+               f"{cusp['decades']:.2f} decades; max penetration {summary['contact']['max_penetration']:.2e}")
+    typer.echo(f"results: {out}/ (summary.json, branch.nc, fields/, figures/)")

@@ -209,8 +209,11 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     records, model = [], None
     if config.stretch is None and config.stretch_range is None:
         target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
+        log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
         coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
+        log.info("rescaling to L = %g H", target)
         coarse = _secant(coarse, _fold_length, target, tol=1e-3 * target)
+        log.info("refining C and T to %g and %g X_C", config.cusp_size, config.tip_size)
         model = refine_crease(coarse, config.cusp_size, config.tip_size)
         records.append(crease_state(model))
     else:
@@ -222,9 +225,10 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         ckpt = _SweepCheckpoint(rd.checkpoint, config)
         coarse, records = ckpt.load()
         if coarse is None:
+            log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
             coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
-        for lam in targets[len(records):]:
-            log.info("crease at lambda = %.5f", lam)
+        for k, lam in enumerate(targets[len(records):], start=len(records) + 1):
+            log.info("step %d/%d: the crease at lambda = %.5f", k, len(targets), lam)
             # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
             coarse = _secant(coarse, _stretch, lam, tol=1e-4)
             model = refine_crease(coarse, config.cusp_size, config.tip_size)
