@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import netgen.occ as occ
 import ngsolve as ngs
-from netgen.meshing import MeshingParameters
+from netgen.meshing import MeshingParameters, Pnt
 
 from crease.errors import ConfigError
 
@@ -93,7 +93,10 @@ def block_mesh(domain: BlockDomain, *, tip_size: float = 1e-3, cusp_size: float 
     faces = [wp.Face()]
     wp = occ.WorkPlane()
     wp.MoveTo(0, -dl).LineTo(xl, -dl)
-    wp.LineTo(xl, 0) if xl < w else wp.LineTo(w, 0, "wall")
+    if xl < w:
+        wp.LineTo(xl, 0)
+    else:
+        wp.LineTo(w, 0, "wall")
     wp.LineTo(xc, 0, "top").LineTo(0, 0, "fold").LineTo(0, -dl, "axis")
     inner = wp.Face()
     inner.maxh = h0
@@ -117,13 +120,6 @@ def block_mesh(domain: BlockDomain, *, tip_size: float = 1e-3, cusp_size: float 
         x1 = min(x * 1.25, w)
         for k in range(n_lines + 1):
             f = k / n_lines
-            mp.RestrictHLine(_pnt(x, -f * dl * x / xl), _pnt(x1, -f * dl * x1 / xl), h0 * x / xl)
+            mp.RestrictHLine(Pnt(x, -f * dl * x / xl, 0.0), Pnt(x1, -f * dl * x1 / xl, 0.0), h0 * x / xl)
         x = x1
     return ngs.Mesh(geo.GenerateMesh(mp=mp))
-
-
-def _pnt(x: float, y: float):
-    from netgen.meshing import Pnt
-
-    return Pnt(x, y, 0.0)
-
