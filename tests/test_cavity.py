@@ -39,3 +39,26 @@ def test_small_deep_cavity_matches_infinite_medium(geometry):
     rel = np.abs(p / cavity_pressure(v, geometry) - 1)
     # issue: within 1 %; measured 3e-4 (plane) and 1e-4 (axisym) on this mesh
     assert rel.max() < 1e-3, rel
+
+
+@pytest.mark.parametrize("geometry, n_curv", [("plane", 1.0), ("axisym", 2.0)])
+def test_wall_tension_adds_the_laplace_pressure(geometry, n_curv):
+    """A surface tension gamma_w on the cavity wall (energy gamma_w x deformed area) adds the Laplace
+    pressure n gamma_w / a to the infinite-medium law, a the deformed radius (n = 1 for the cylinder,
+    2 for the sphere): this fixes the magnitude of the tension terms (wall and free surface share them)."""
+    gamma = 0.005  # gamma_w / (mu ell): gamma_w / R = 0.1 mu at rest
+    dom = InclusionDomain(radius=0.05, center_height=1.0, half_width=2.0)
+    mesh = inclusion_mesh(dom, tip_size=0.05, surface_size=0.1, inclusion_size=0.002)
+    model = InclusionModel(mesh=mesh, domain=dom, geometry=geometry, wall_tension=gamma)
+    run = Deflation(model, final_volume=0.5, max_curvature=1e9, initial_step=0.05, max_step=0.05,
+                    min_step=1e-4, max_steps=100)
+    seen = []
+    stop = run.run(1.0, 0, prev=run.observe(0, 1.0, 0), on_step=seen.append)
+    assert stop.reason == "target_reached"
+    v = np.array([r.volume_fraction for r in seen])
+    p = np.array([r.pressure for r in seen])
+    a = dom.radius * v ** (1.0 / (n_curv + 1.0))
+    expected = cavity_pressure(v, geometry) + n_curv * gamma / a
+    # the Laplace term is 0.10-0.14 mu (plane) and 0.20-0.25 mu (sphere); measured error 2.3e-4 and
+    # 1.2e-4 mu, the error floor of the test above
+    np.testing.assert_allclose(p, expected, rtol=0, atol=1e-3)
