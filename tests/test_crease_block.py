@@ -1,8 +1,9 @@
 """The equilibrium crease of the compressed block (paper Fig. 4): cusp, traction, contact, fold length.
 
-One run of ``crease fold --fold-length 0.0429`` (reference fold X_C = 0.05 H, C graded to 1e-6 X_C,
-~17k DOFs, ~45 s) is shared by the tests of the run directory and of the two power laws; the fold
-length law uses a short branch of rescaled creases on the coarse mesh.
+One seeded crease (X_C = 0.05 H, coarse at C and T, ~30 s) is shared by the module. From it: one run of
+``crease fold --fold-length 0.0429`` (C and T graded to 1e-6 X_C, ~16k DOFs) for the tests of the run
+directory and of the two power laws, a branch of rescaled creases for the fold-length law, a refinement
+at T for the fold solution, and a killed and resumed sweep.
 """
 
 import json
@@ -17,9 +18,20 @@ from crease.theory.fits import fit_fold_length
 
 
 @pytest.fixture(scope="module")
-def crease_run(tmp_path_factory):
+def coarse_crease():
+    """The crease every branch starts from: X_C = 0.05 H, C graded to 1e-2 X_C (seeded, K = 0)."""
+    return solve_crease(0.05)
+
+
+@pytest.fixture(scope="module")
+def crease_run(tmp_path_factory, coarse_crease):
+    """``crease fold --fold-length 0.0429``, its seeding shared with the other tests of the module."""
+    import crease.fold_job as fj
+
     out = tmp_path_factory.mktemp("fold") / "run"
-    summary = run_fold(CreaseConfig(fold_length=0.0429), out, threads=2)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(fj, "solve_crease", lambda *a, **k: coarse_crease)
+        summary = run_fold(CreaseConfig(fold_length=0.0429), out, threads=2)
     return out, summary
 
 
@@ -63,12 +75,6 @@ def test_run_directory_is_complete_and_round_trips(crease_run):
     # the compressed block is below the Maxwell stretch of a small crease, and the crease lowers E
     assert 0.6 < summary["stretch"] < 0.646
     assert summary["energy_difference"] < 0
-
-
-@pytest.fixture(scope="module")
-def coarse_crease():
-    """The crease every branch starts from: X_C = 0.05 H, C graded to 1e-2 X_C (seeded, K = 0)."""
-    return solve_crease(0.05)
 
 
 def test_fold_solution_at_T_is_approached_under_refinement(coarse_crease):
