@@ -168,8 +168,7 @@ class CreaseModel:
         meta = {"fold_reference_length": d.fold_reference_length, "half_width": d.half_width,
                 "depth": d.depth, "stretch": self.stretch, "ndof": self.ndof,
                 "surface_tension": float(self.surface_tension.Get()), **asdict(self.mesh_options)}
-        io._atomic_write(Path(path), lambda p: np.savez(open(p, "wb"), vec=self.vec,
-                                                        **{k: np.asarray(v) for k, v in meta.items()}))
+        io.write_npz_atomic(Path(path), vec=self.vec, **{k: np.asarray(v) for k, v in meta.items()})
 
     @classmethod
     def load_state(cls, path, **kwargs) -> "CreaseModel":

@@ -110,8 +110,8 @@ def fold_length_fit(stretch, fold_length) -> dict:
 
 
 class _SweepCheckpoint:
-    """Resume data of a ``--stretch-range`` sweep: one npz per finished step (its record), the coarse
-    crease it was refined from (``CreaseModel.save_state``), and ``meta.json`` last."""
+    """Resume data of a job (a ``--stretch-range`` sweep, or its one step): one npz per finished step (its
+    record), the coarse crease it was refined from (``CreaseModel.save_state``), and ``meta.json`` last."""
 
     def __init__(self, path, config: CreaseConfig):
         self.dir = path
@@ -121,7 +121,7 @@ class _SweepCheckpoint:
         self.dir.mkdir(parents=True, exist_ok=True)
         k = len(records) - 1
         rec = {key: np.asarray(v) for key, v in records[-1].items()}
-        io._atomic_write(self.dir / f"step{k:04d}.npz", lambda p: np.savez(open(p, "wb"), **rec))
+        io.write_npz_atomic(self.dir / f"step{k:04d}.npz", **rec)
         coarse.save_state(self.dir / "coarse.npz")
         io.write_json_atomic(self.dir / "meta.json", {"config": self.config.to_dict(), "steps": k + 1})
 
@@ -186,10 +186,8 @@ def _save_fields(model: CreaseModel, fields) -> None:
     x = X[:, 0] + np.array(ux(pts)).ravel()
     y = X[:, 1] + np.array(uy(pts)).ravel()
     tris = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngs.VOL)], dtype=int)
-    path = fields / "crease_mesh.npz"
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez(tmp, X=X[:, 0], Y=X[:, 1], x=x, y=y, triangles=tris, pressure=np.array(p(pts)).ravel())
-    tmp.replace(path)
+    io.write_npz_atomic(fields / "crease_mesh.npz", X=X[:, 0], Y=X[:, 1], x=x, y=y, triangles=tris,
+                        pressure=np.array(p(pts)).ravel())
     vtk = ngs.VTKOutput(mesh, coefs=[ngs.CF((ux, uy)), p], names=["displacement", "pressure"],
                         filename=str(fields / "crease"), subdivision=0)
     vtk.Do()
@@ -206,37 +204,31 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     t0 = time.perf_counter()
     # the branch is followed on the coarse mesh at C; each reported state is refined from there
     kw = {"cusp_size": COARSE_CUSP, "tip_size": COARSE_TIP, "seed_stretch": config.seed_stretch}
-    records, model = [], None
-    if config.stretch is None and config.stretch_range is None:
-        target = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
+    # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is its tolerance
+    if config.stretch_range is not None:
+        a, b, n = config.stretch_range
+        targets = [("lambda", _stretch, float(lam), 1e-4) for lam in np.linspace(a, b, n)]
+    elif config.stretch is not None:
+        targets = [("lambda", _stretch, config.stretch, 1e-4)]
+    else:
+        L = config.fold_length if config.fold_length is not None else DEFAULT_FOLD_LENGTH
+        targets = [("L", _fold_length, L, 1e-3 * L)]
+    ckpt = _SweepCheckpoint(rd.checkpoint, config)
+    coarse, records = ckpt.load()
+    if coarse is None:
         log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
         coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
-        log.info("rescaling to L = %g H", target)
-        coarse = _secant(coarse, _fold_length, target, tol=1e-3 * target)
+    model = None
+    for k, (name, value, target, tol) in enumerate(targets[len(records):], start=len(records) + 1):
+        log.info("step %d/%d: the crease at %s = %.5g", k, len(targets), name, target)
+        coarse = _secant(coarse, value, target, tol=tol)
         log.info("refining C and T to %g and %g X_C", config.cusp_size, config.tip_size)
         model = refine_crease(coarse, config.cusp_size, config.tip_size)
         records.append(crease_state(model))
-    else:
-        if config.stretch is not None:
-            targets = [config.stretch]
-        else:
-            a, b, n = config.stretch_range
-            targets = list(np.linspace(a, b, n))
-        ckpt = _SweepCheckpoint(rd.checkpoint, config)
-        coarse, records = ckpt.load()
-        if coarse is None:
-            log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
-            coarse = solve_crease(SEED_REFERENCE_LENGTH, **kw)
-        for k, lam in enumerate(targets[len(records):], start=len(records) + 1):
-            log.info("step %d/%d: the crease at lambda = %.5f", k, len(targets), lam)
-            # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is the tolerance
-            coarse = _secant(coarse, _stretch, lam, tol=1e-4)
-            model = refine_crease(coarse, config.cusp_size, config.tip_size)
-            records.append(crease_state(model))
-            ckpt.save(coarse, records)
-        if len(records) == len(targets) and model is None:
-            # every step was finished before a restart: the last refined state is rebuilt for the fields
-            model = refine_crease(coarse, config.cusp_size, config.tip_size)
+        ckpt.save(coarse, records)
+    if model is None:
+        # every step was finished before a restart: the last refined state is rebuilt for the fields
+        model = refine_crease(coarse, config.cusp_size, config.tip_size)
     _save_fields(model, rd.fields)
     ds = _dataset(records)
     io.write_dataset_atomic(rd.branch, ds)

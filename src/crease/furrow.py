@@ -95,11 +95,11 @@ class _Checkpoint:
     def add_record(self, rec) -> None:
         self.steps.mkdir(parents=True, exist_ok=True)
         fields = {k: np.asarray(v) for k, v in asdict(rec).items()}
-        io._atomic_write(self.steps / f"step{rec.step:06d}.npz", lambda p: np.savez(open(p, "wb"), **fields))
+        io.write_npz_atomic(self.steps / f"step{rec.step:06d}.npz", **fields)
 
     def save(self, vec: np.ndarray, rec, continuation: dict) -> None:
         self.add_record(rec)
-        io._atomic_write(self.dir / "state.npy", lambda p: np.save(open(p, "wb"), vec))
+        io.write_npz_atomic(self.dir / "state.npz", vec=vec)
         io.write_json_atomic(self.dir / "meta.json", {
             "config": self.cfg.to_dict(), "ndof": self.ndof, "fraction": rec.volume_fraction,
             "step": rec.step, "continuation": continuation})
@@ -119,7 +119,9 @@ class _Checkpoint:
         for step in range(meta["step"] + 1):
             with np.load(self.steps / f"step{step:06d}.npz") as f:
                 records.append(StepRecord(**{k: (f[k] if f[k].ndim else f[k].item()) for k in f.files}))
-        return np.load(self.dir / "state.npy"), records, meta["fraction"], meta["continuation"]
+        with np.load(self.dir / "state.npz") as f:
+            vec = f["vec"]
+        return vec, records, meta["fraction"], meta["continuation"]
 
 
 def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furrow", *,

@@ -42,6 +42,16 @@ def _atomic_write(path: Path, write) -> None:
         raise
 
 
+def write_npz_atomic(path: Path, **arrays) -> None:
+    """``numpy.savez`` to ``path`` atomically (the file is closed, hence flushed, before the move)."""
+
+    def write(tmp: Path) -> None:
+        with open(tmp, "wb") as f:
+            np.savez(f, **arrays)
+
+    _atomic_write(Path(path), write)
+
+
 def _jsonable(obj: Any) -> Any:
     if isinstance(obj, dict):
         return {str(k): _jsonable(v) for k, v in obj.items()}
