@@ -371,3 +371,40 @@ def test_missing_ell_is_a_config_error():
     del ds.attrs["ell"]
     with pytest.raises(ConfigError, match="ell"):
         analysis.curvature_fits(ds)
+
+
+# --------------------------------------------------------------------------------------------------
+# tip-stretch law (beyond the paper)
+# --------------------------------------------------------------------------------------------------
+
+
+def _with_tip_stretch(ds: xr.Dataset, c: float = 3.4, lam_star: float = 0.45) -> xr.Dataset:
+    """The synthetic furrow with the tip stretch that the law ``(kappa ell)^-1/2 = c (lam - lam_*)``
+    assigns to its curvature, except on the blunt steps (kappa ell < 1), where it is set off the law."""
+    k_ell = ds["kappa"].values * ELL
+    lam = lam_star + k_ell ** -0.5 / c
+    lam = np.where(k_ell < 1.0, lam + 0.2, lam)  # the law is asymptotic: blunt steps must not enter
+    return ds.assign(tip_stretch=("step", lam, {"units": "1"}))
+
+
+@pytest.mark.parametrize("geometry, biot", [("plane", 0.5436890), ("axisym", 0.6661423)])
+def test_tip_stretch_fit_recovers_the_law_on_the_sharp_steps(geometry, biot, tmp_path):
+    ds = _with_tip_stretch(make_branch(np.random.default_rng(12), crease=False, kappa_noise=0.0))
+    ds.attrs["geometry"] = geometry
+    ds = read_dataset(write_run(tmp_path, ds) / "branch.nc")
+    fit = analysis.tip_stretch_fit(ds)
+    k_ell = ds["kappa"].values * ELL
+    assert fit["n_points"] == int(np.count_nonzero(k_ell >= 1.0)) > 10
+    assert fit["c"] == pytest.approx(3.4, rel=1e-9)
+    assert fit["lambda_star"] == pytest.approx(0.45, abs=1e-9)
+    assert fit["biot_stretch"] == pytest.approx(biot, abs=1e-6)
+    assert fit["kappa_ell_at_biot"] == pytest.approx((3.4 * (fit["biot_stretch"] - 0.45)) ** -2, rel=1e-8)
+    assert fit["tip_stretch_at_100"] == pytest.approx(0.45 + 0.1 / 3.4, rel=1e-9)
+    assert fit["final_kappa_ell"] == pytest.approx(np.max(k_ell))
+    assert "tip_stretch" in analysis.analyse_branch(ds)
+
+
+def test_no_tip_stretch_fit_without_the_tip_stretch():
+    ds = make_branch(np.random.default_rng(13), crease=False)  # an experiment: no material coordinates
+    assert analysis.tip_stretch_fit(ds) is None
+    assert "tip_stretch" not in analysis.analyse_branch(ds)

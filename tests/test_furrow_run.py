@@ -58,8 +58,29 @@ def test_run_directory_is_complete_and_round_trips(coarse_run):
     assert "ngsolve" in summary["versions"]
     assert (res.path / "figures" / "curvature.png").stat().st_size > 0
     assert (res.path / "figures" / "profiles.png").stat().st_size > 0
+    assert (res.path / "figures" / "tip_stretch.png").stat().st_size > 0
+    # the surface at the tip is compressed more and more as the inclusion deflates
+    assert ds["tip_stretch"].attrs["units"] == "1" and np.all(np.diff(ds["tip_stretch"].values) < 0)
     assert any(p.suffix == ".vtu" for p in (res.path / "fields").iterdir())
     assert not (res.path / "checkpoint").exists()
+
+
+def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
+    """Prescribing the surface stretch next to the tip instead of d gives the same equilibria."""
+    from scipy.interpolate import CubicSpline
+
+    tip = run_furrow(FurrowConfig.from_preset("fig2-plane", control="tip", **COARSE), tmp_path / "tip",
+                     progress=False)
+    assert tip.summary["control"] == "tip" and tip.summary["stop_reason"] == "target_reached"
+    ref, ds = coarse_run.branch, tip.branch
+    assert ds.sizes["step"] > 5 and ds["volume_fraction"].values[-1] == pytest.approx(0.85)
+    v_ref = ref["volume_fraction"].values[1:][::-1]  # increasing, for the spline; step 0 has no kappa
+    inner = (ds["volume_fraction"].values > v_ref[0]) & (ds["volume_fraction"].values < v_ref[-1])
+    assert np.count_nonzero(inner) > 5
+    for name in ("d", "kappa", "pressure", "tip_stretch"):
+        spline = CubicSpline(v_ref, ref[name].values[1:][::-1])
+        np.testing.assert_allclose(ds[name].values[inner], spline(ds["volume_fraction"].values[inner]),
+                                   rtol=2e-4, err_msg=name)
 
 
 @pytest.mark.parametrize("args, name", [

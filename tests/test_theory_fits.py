@@ -129,6 +129,43 @@ def test_fold_length_fit_is_robust_to_bad_points(rng):
     assert fit.d0 == pytest.approx(clean.d0, abs=2 * clean.d0_err)
 
 
+# --- (kappa ell)^(-1/2) = c (lambda_tip - lambda_*) ---------------------------------------------------------
+
+
+def _tip_stretch_data(rng, *, c=3.4, lam_star=0.45, ell=2.4e-3, noise=0.01, points=20):
+    lam = np.linspace(0.52, 0.70, points)
+    kappa = (c * (lam - lam_star)) ** -2 / ell
+    return lam, kappa * np.exp(rng.normal(0.0, noise, points)), ell
+
+
+def test_tip_stretch_law_is_exact_without_noise():
+    lam, kappa, ell = _tip_stretch_data(np.random.default_rng(0), noise=0.0)
+    fit = fits.fit_tip_stretch_law(lam, kappa, ell)
+    assert fit.c == pytest.approx(3.4, rel=1e-10)
+    assert fit.lambda_star == pytest.approx(0.45, abs=1e-10)
+    # the law inverted: kappa ell at a stretch, and the stretch at a kappa ell
+    assert fit.kappa_ell(0.5437) == pytest.approx((3.4 * (0.5437 - 0.45)) ** -2, rel=1e-9)
+    assert fit.stretch_at(100.0) == pytest.approx(0.45 + 0.1 / 3.4, rel=1e-9)
+    assert np.isinf(fit.kappa_ell(0.44))          # at and beyond lambda_* the law has no finite kappa
+    json.dumps(fit.to_dict())
+
+
+def test_tip_stretch_uncertainties_are_honest(rng):
+    results = [fits.fit_tip_stretch_law(*_tip_stretch_data(rng)) for _ in range(N_REP)]
+    for name, truth in (("c", 3.4), ("lambda_star", 0.45)):
+        rate = _coverage([getattr(r, name) for r in results], [getattr(r, name + "_err") for r in results], truth)
+        assert COVERAGE[0] <= rate <= COVERAGE[1], (name, rate)
+
+
+def test_tip_stretch_fit_ignores_invalid_points_and_needs_four(rng):
+    lam, kappa, ell = _tip_stretch_data(rng)
+    kappa[[2, 7]] = [np.nan, -1.0]
+    fit = fits.fit_tip_stretch_law(lam, kappa, ell)
+    assert not fit.inliers[[2, 7]].any() and fit.n_points == lam.size - 2
+    with pytest.raises(ConfigError, match="at least 4"):
+        fits.fit_tip_stretch_law(lam[:3], kappa[:3], ell)
+
+
 # --- y = A x^b ----------------------------------------------------------------------------------------------
 
 

@@ -10,7 +10,10 @@ reported in units of the inclusion gap ``ell`` (``ds.attrs["ell"]``, metres in t
   ``y kappa^(1/2) = Phi(x kappa^(3/4); a)`` with one common opening parameter ``a``
   (:func:`similarity_fit`);
 - fold length, paper eq. (2): ``L = c sqrt(ell (d - d0))`` on the creased steps
-  (:func:`fold_length_fit`).
+  (:func:`fold_length_fit`);
+- tip-stretch law (beyond the paper, ``docs/furrow.md``): ``(kappa ell)^(-1/2) = c (lambda_tip -
+  lambda_*)``, the tip curvature against the stretch of the surface at the tip, and what it implies
+  at the Biot stretch of that surface (:func:`tip_stretch_fit`; simulations, which know ``lambda_tip``).
 
 Fit windows
 -----------
@@ -42,7 +45,8 @@ import numpy as np
 import xarray as xr
 
 from crease.errors import ConfigError
-from crease.theory.fits import fit_curvature_divergence, fit_fold_length
+from crease.theory.exponents import biot_stretch, equibiaxial_biot_stretch
+from crease.theory.fits import fit_curvature_divergence, fit_fold_length, fit_tip_stretch_law
 from crease.theory.similarity import fit_similarity_family, rescale_profile, similarity_function
 
 log = logging.getLogger(__name__)
@@ -61,6 +65,8 @@ XI_MAX = 5.0
 X_MAX = 0.25
 #: A profile with fewer points than this inside the similarity window is left out.
 MIN_PROFILE_POINTS = 5
+#: The tip-stretch law is asymptotic (a sharp tip): it is fitted on the steps with kappa ell >= this.
+TIP_STRETCH_KAPPA_MIN = 1.0
 
 
 # --------------------------------------------------------------------------------------------------
@@ -481,6 +487,70 @@ def fold_length_fit(ds: xr.Dataset) -> dict[str, Any] | None:
             "window": [float(np.min(d_ell[sel])), float(np.max(d_ell[sel]))]}
 
 
+# --------------------------------------------------------------------------------------------------
+# tip-stretch law (beyond the paper)
+# --------------------------------------------------------------------------------------------------
+
+
+def surface_biot_stretch(geometry: str) -> float:
+    """The Biot stretch of the surface at a furrow's tip (dimensionless).
+
+    Plane strain: compressed along the surface only, 0.5437. Axisymmetric: the tip on the axis is
+    compressed alike radially and around the axis (equibiaxially), 0.6661.
+    """
+    if geometry == "plane":
+        return biot_stretch("map")
+    if geometry == "axisym":
+        return equibiaxial_biot_stretch()
+    raise ConfigError(f"geometry must be 'plane' or 'axisym' (got {geometry!r})")
+
+
+def tip_stretch_fit(ds: xr.Dataset, *,
+                    kappa_ell_min: float = TIP_STRETCH_KAPPA_MIN) -> dict[str, Any] | None:
+    """Fit ``(kappa ell)^(-1/2) = c (lambda_tip - lambda_*)`` on the sharp usable steps of a branch.
+
+    Where ``lambda_tip`` falls linearly with ``d``, this law is the paper's ``kappa ~ (d_c - d)^-2``;
+    ``lambda_*`` is the tip stretch at which it would put the cusp. Evaluated at the Biot stretch of
+    the tip surface (:func:`surface_biot_stretch`, geometry from ``ds.attrs["geometry"]``, plane if
+    absent), below which a compressed surface is unstable at every wavelength, it gives the
+    curvature a furrow can reach while its tip is still above that stretch.
+
+    Returns
+    -------
+    dict or None
+        ``c``, ``c_err``, ``lambda_star``, ``lambda_star_err``, ``residual`` (rms of
+        ``(kappa ell)^(-1/2)``), ``n_points``, ``kappa_decades``, ``kappa_ell_min``,
+        ``biot_stretch``, ``kappa_ell_at_biot`` (the law at the Biot stretch), ``tip_stretch_at_100``
+        (the tip stretch the law needs for ``kappa ell = 100``), ``final_tip_stretch`` and
+        ``final_kappa_ell`` (the sharpest usable step); None if the branch has no ``tip_stretch``
+        (an experiment) or fewer than ``MIN_FIT_POINTS`` steps qualify.
+    """
+    lam = _step_values(ds, "tip_stretch")
+    if lam is None:
+        return None
+    ell = branch_length_scale(ds)
+    kappa_ell = _step_values(ds, "kappa") * ell
+    sel = usable_steps(ds) & np.isfinite(lam) & (kappa_ell >= kappa_ell_min)
+    if np.count_nonzero(sel) < MIN_FIT_POINTS:
+        log.info("tip-stretch fit: only %d steps with kappa ell >= %g", np.count_nonzero(sel),
+                 kappa_ell_min)
+        return None
+    fit = fit_tip_stretch_law(lam[sel], kappa_ell[sel], 1.0)
+    lam_b = surface_biot_stretch(str(ds.attrs.get("geometry", "plane")))
+    last = np.flatnonzero(sel)[np.argmax(kappa_ell[sel])]
+    out = {"c": fit.c, "c_err": fit.c_err, "lambda_star": fit.lambda_star,
+           "lambda_star_err": fit.lambda_star_err, "residual": fit.residual,
+           "n_points": fit.n_points, "kappa_decades": fit.kappa_range,
+           "kappa_ell_min": float(kappa_ell_min), "biot_stretch": lam_b,
+           "kappa_ell_at_biot": float(fit.kappa_ell(lam_b)),
+           "tip_stretch_at_100": float(fit.stretch_at(100.0)),
+           "final_tip_stretch": float(lam[last]), "final_kappa_ell": float(kappa_ell[last])}
+    log.info("tip-stretch law on %d steps: (kappa ell)^-1/2 = %.3f (lambda_tip - %.4f), rms %.2g; "
+             "kappa ell = %.3g at the Biot stretch %.4f", fit.n_points, fit.c, fit.lambda_star,
+             fit.residual, out["kappa_ell_at_biot"], lam_b)
+    return out
+
+
 def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     """All fits of one branch, with default windows: the ``fits`` entry of ``summary.json``.
 
@@ -489,10 +559,10 @@ def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     dict
         ``{"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}``, plus
         ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS``
-        creased steps.
+        creased steps and ``"tip_stretch": tip_stretch_fit(ds)`` when it records the tip stretch.
     """
     out: dict[str, Any] = {"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}
-    fold = fold_length_fit(ds)
-    if fold is not None:
-        out["fold_length"] = fold
+    for name, fit in (("fold_length", fold_length_fit(ds)), ("tip_stretch", tip_stretch_fit(ds))):
+        if fit is not None:
+            out[name] = fit
     return out

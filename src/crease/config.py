@@ -53,6 +53,9 @@ class FurrowConfig:
     min_step: float = 1e-6
     max_steps: int = 2000
     follow_unstable: bool = False  # go on past a loss of stability (recorded in the summary)
+    # the liquid inclusion after its first volume step: tip deflection d prescribed, or the stretch of
+    # the surface next to the tip ("tip": passes the turning points of d and V near the Biot stretch)
+    control: Literal["deflection", "tip"] = "deflection"
     order: int = 2  # displacement order (pressure one lower: Taylor-Hood)
     preset: str | None = None
 
@@ -92,6 +95,7 @@ class FurrowConfig:
         need(self.geometry in ("plane", "axisym"), "geometry", "'plane' or 'axisym'", self.geometry)
         need(self.inclusion in ("liquid", "contracting"), "inclusion", "'liquid' or 'contracting'",
              self.inclusion)
+        need(self.control in ("deflection", "tip"), "control", "'deflection' or 'tip'", self.control)
         need(finite(self.radius) and self.radius > 0, "radius", "> 0 mm", self.radius)
         need(finite(self.gap) and self.gap > 0, "gap", "> 0 mm", self.gap)
         need(finite(self.modulus) and self.modulus > 0, "modulus", "> 0 Pa", self.modulus)

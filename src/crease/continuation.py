@@ -52,6 +52,12 @@ MIN_FOOT_DET_F = 0.2
 #: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
 #: stop reasons that are located by refining the step (the others end the run where they occur)
 EVENTS = ("wall_instability", "surface_folding", "loss_of_stability")
+#: Tip control: the stretch x(X_1)/X_1 of the surface vertex nearest X_1 (units of ell) is prescribed;
+#: X_1 is well inside the tip radius (1/kappa > 0.01 ell on every branch measured).
+TIP_CONTROL_X = 1e-3
+#: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
+#: the start of the branch (at the turning points measured, 30 to several hundred times).
+TURNING_RATIO = 20.0
 WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
 
 
@@ -76,6 +82,7 @@ class StepRecord:
     surface_x: np.ndarray = field(repr=False)
     surface_y: np.ndarray = field(repr=False)
     wall_s: float = 0.0
+    tip_stretch: float = float("nan")  # surface stretch at the tip (NaN in checkpoints of older versions)
 
 
 @dataclass
@@ -105,9 +112,12 @@ class Deflation:
         self.locate_tolerance = locate_tolerance
         # the liquid inclusion is followed in the tip deflection d after its first volume step, so that
         # limit points of the volume (where the volume-controlled furrow would jump) are passed
+        # ``tip``: the stretch of the surface next to the tip is prescribed instead of d; it falls
+        # monotonically where d and V both turn (the tip sharpening at a nearly fixed load)
         self.control = control or ("deflection" if model.inclusion == "liquid" else "volume")
-        if self.control not in ("volume", "deflection", "arclength"):
-            raise ValueError(f"control must be 'volume', 'deflection' or 'arclength' (got {self.control!r})")
+        if self.control not in ("volume", "deflection", "tip", "arclength"):
+            raise ValueError(f"control must be 'volume', 'deflection', 'tip' or 'arclength' "
+                             f"(got {self.control!r})")
         self.mode = "volume"
         self.border: Border | None = None
         self.limit_points: list[dict] = []
@@ -142,6 +152,8 @@ class Deflation:
         self._prev_vec: np.ndarray | None = None
         self._prev_vt = 0.0
         self._prev_load: float | None = None
+        self._slope0: float | None = None  # -d(tip stretch)/dd at the start (turning points in d)
+        self._before: StepRecord | None = None  # the accepted step before the last
 
     # --- load ---------------------------------------------------------------------------------
     def set_load(self, fraction: float) -> None:
@@ -156,7 +168,7 @@ class Deflation:
         m = self.model
         ux, uy = m.state.components[0], m.state.components[1]
         x, y = self.sampler.deformed(m.mesh, ux, uy)
-        kappa, resolved = tip_curvature(self.sampler.X, x, y, self.sampler.vertex_X)
+        tip = tip_curvature(self.sampler.X, x, y, self.sampler.vertex_X)
         self._detf.Set(m.det_F())
         min_eig = float("nan")
         if step > 0 and self.stability_every and step % self.stability_every == 0:
@@ -167,7 +179,8 @@ class Deflation:
             self._eig_max = max(self._eig_max, min_eig)
         return StepRecord(
             step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
-            d=deflection(y), kappa=kappa, kappa_resolved=resolved, energy=m.energy(),
+            d=deflection(y), kappa=tip.kappa, kappa_resolved=tip.resolved, tip_stretch=tip.stretch,
+            energy=m.energy(),
             newton_iterations=iterations, min_det_F=self._min_det_f(~self._foot),
             foot_min_det_F=self._min_det_f(self._foot),
             min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
@@ -265,30 +278,46 @@ class Deflation:
     # --- the loop -----------------------------------------------------------------------------
     # --- control: volume (V/V0 decreasing) or tip deflection (d increasing) --------------------
     def _setup_border(self) -> None:
-        """Deflection control: V_target becomes an unknown, the tip displacement is prescribed."""
+        """Bordered control: V_target becomes an unknown, one displacement of the surface is prescribed.
+
+        Deflection (and arclength): u_y at the tip, c.u = -d. Tip: u_x of the surface vertex nearest
+        X_1 = ``TIP_CONTROL_X``, c.u = u_x(X_1)/X_1 = -(1 - lambda_1), lambda_1 = x(X_1)/X_1 the
+        stretch of the surface next to the tip. Either way the control variable is -c.u.
+        """
         m = self.model
         space = m.space
-        mesh = m.mesh
-        tip = min(mesh.vertices, key=lambda v: (v.point[0] ** 2 + (v.point[1] - m.domain.thickness) ** 2))
+        top = m.domain.thickness
+        tip = min(m.mesh.vertices, key=lambda v: v.point[0] ** 2 + (v.point[1] - top) ** 2)
         uy_dof = space.Range(1).start + space.components[1].GetDofNrs(tip)[0]
         p_dof = space.Range(3).start
         c = np.zeros(space.ndof)
         c[uy_dof] = 1.0
         self._tip_row = c.copy()
+        if self.control == "tip":
+            v1 = min((v for v in m.mesh.vertices if abs(v.point[1] - top) < 1e-12 and v.point[0] > 0),
+                     key=lambda v: abs(v.point[0] - TIP_CONTROL_X))
+            c = np.zeros(space.ndof)
+            c[space.Range(0).start + space.components[0].GetDofNrs(v1)[0]] = 1.0 / v1.point[0]
         b = np.zeros(space.ndof)
         b[p_dof] = 1.0  # R_P = V_target - V(u)
         self.border = Border(parameter=m.v_target, load_gradient=b, constraint=c, target=0.0)
 
+    def _bordered_control(self) -> float:
+        """The control variable of the current state, -c.u (d, or the tip compression 1 - lambda_1)."""
+        return -float(self.border.constraint @ self.model.state.vec.FV().NumPy())
+
     def _control(self, rec: StepRecord) -> float:
         if self.mode == "arclength":
             return self._s
+        if self.mode == "tip":
+            return self._bordered_control()
         return rec.volume_fraction if self.mode == "volume" else rec.d
 
     def _apply_control(self, target: float) -> None:
         if self.mode == "volume":
             self.set_load(target)
-        elif self.mode == "deflection":
-            self.border.target = -target  # u_y(tip) = -d
+        elif self.mode in ("deflection", "tip"):
+            self.border.target = -target  # u_y(tip) = -d, or u_x(X_1)/X_1 = -(1 - lambda_1)
         else:
             # pseudo-arclength in the plane (d / scale, V/V0): the step ds is taken along the secant
             # (t_d, t_v) of the last two states, d = -u_y(tip), V/V0 = V_target / V0
@@ -307,8 +336,13 @@ class Deflation:
         return self.solver.solve(step=step, border=self.border)  # deflection or arclength
 
     def _switch_to_deflection(self, prev: StepRecord, rec: StepRecord) -> None:
-        """After the first volume step: continue in d, with step limits scaled by dd/d(V/V0) there."""
-        scale = (rec.d - prev.d) / (prev.volume_fraction - rec.volume_fraction)
+        """After the first volume step: continue in d (or the tip compression), with step limits
+        scaled by its rate of change per unit V/V0 there."""
+        dv = prev.volume_fraction - rec.volume_fraction
+        if self.control == "tip":
+            scale = (prev.tip_stretch - rec.tip_stretch) / dv
+        else:
+            scale = (rec.d - prev.d) / dv
         self.mode = self.control
         self._s = 0.0
         self._hist = [(prev.d, prev.volume_fraction), (rec.d, rec.volume_fraction)]
@@ -340,7 +374,7 @@ class Deflation:
         self._s = state.get("s", 0.0)
         self._hist = [tuple(h) for h in state["hist"]] if state.get("hist") else None
         self.model.v_target.Set(state["v_target"])
-        if self.mode in ("deflection", "arclength") and self.border is None:
+        if self.mode in ("deflection", "tip", "arclength") and self.border is None:
             self._setup_border()
 
     # --- the loop -----------------------------------------------------------------------------
@@ -350,8 +384,8 @@ class Deflation:
         m = self.model
         if prev is None:
             prev = self.observe(step, start_fraction, 0)
-        if self.mode == "deflection":
-            self.border.target = -prev.d
+        if self.mode in ("deflection", "tip"):
+            self.border.target = -self._bordered_control()
         backup = m.state.vec.CreateVector()
         while True:
             if step - start_step >= self.max_steps:
@@ -393,6 +427,9 @@ class Deflation:
                                         f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
                                         f"{where[1]:.4g}) ell", where,
                                         {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
+                    turn = self._turning_in_d(prev)
+                    if turn is not None:
+                        return turn
                     return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
                                     details={"last_volume_fraction": prev.volume_fraction,
                                              "control": self.mode})
@@ -425,14 +462,38 @@ class Deflation:
                 on_step(rec)
             if stop is not None:
                 return stop
-            if self.mode == "volume" and self.control in ("deflection", "arclength"):
+            if self.mode == "volume" and self.control in ("deflection", "tip", "arclength"):
                 self._switch_to_deflection(prev, rec)
                 max_step = self._limits[0]
+            elif self._slope0 is None and rec.d > prev.d:
+                self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
+            self._before = prev
             prev = rec
             if report.iterations <= 4:
                 self.step_size = min(self.step_size * 1.5, max_step)
             elif report.iterations >= 8:
                 self.step_size *= 0.7
+
+    def _turning_in_d(self, prev: StepRecord) -> StopInfo | None:
+        """A maximum of d under deflection control: the tip compresses while d no longer grows.
+
+        Detected from the last two accepted steps: the tip stretch falls more than
+        ``TURNING_RATIO`` times faster per unit d than over the first deflection-controlled steps.
+        """
+        if self.mode != "deflection" or self._slope0 is None or self._before is None:
+            return None
+        dd = prev.d - self._before.d
+        dlam = self._before.tip_stretch - prev.tip_stretch
+        if not (dlam > 0 and dd < dlam / (TURNING_RATIO * self._slope0)):
+            return None
+        return StopInfo("limit_point", f"d reaches a maximum, d/ell = {prev.d:.6g} (V/V0 = "
+                        f"{prev.volume_fraction:.5g}, kappa*ell = {prev.kappa:.4g}, tip stretch "
+                        f"{prev.tip_stretch:.4f}): the tip sharpens at a fixed deflection, which "
+                        f"deflection control cannot follow; --control tip passes it",
+                        (0.0, self.model.domain.thickness),
+                        {"d_over_ell": prev.d, "volume_fraction": prev.volume_fraction,
+                         "kappa_ell": prev.kappa, "tip_stretch": prev.tip_stretch,
+                         "dlambda_dd": dlam / max(dd, 1e-300), "dlambda_dd_initial": self._slope0})
 
     def _land_on_volume(self, rec: StepRecord, step: int) -> StepRecord | None:
         """Finish a deflection-controlled run exactly on ``final_volume`` (one volume-controlled solve)."""

@@ -19,8 +19,8 @@ def fold(
     fold_length: Optional[float] = typer.Option(None, help="Fold length L in units of H, in (0, 0.1]."),
     stretch_range: Optional[tuple[float, float, int]] = typer.Option(
         None, help="START STOP N: sweep lambda along the crease branch."),
-    tip_size: float = typer.Option(1e-6, help="Element size at the fold tip T [units of the reference fold length]."),
-    cusp_size: float = typer.Option(1e-6, help="Element size at C [units of the reference fold length]."),
+    tip_size: float = typer.Option(1e-6, help="Element size at the fold tip T (units of the reference fold length)."),
+    cusp_size: float = typer.Option(1e-6, help="Element size at C (units of the reference fold length)."),
     out: Path = typer.Option(Path("runs/fold"), help="Run directory."),
     threads: int = typer.Option(2, help="NGSolve threads."),
 ) -> None:

@@ -59,6 +59,7 @@ def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
         "newton_iterations": (col("newton_iterations"), "1", "Newton iterations of the step"),
         "min_det_F": (col("min_det_F"), "1", "smallest element-mean det F (away from the inclusion foot)"),
         "foot_min_det_F": (col("foot_min_det_F"), "1", "smallest element-mean det F near the inclusion foot"),
+        "tip_stretch": (col("tip_stretch"), "1", "stretch of the free surface at the tip (along it, dx/dX)"),
         "min_surface_stretch": (col("min_surface_stretch"), "1", "smallest stretch along the free surface"),
         "wall_min_stretch": (col("wall_min_stretch"), "1", "smallest stretch along the inclusion wall"),
         "min_eigenvalue": (col("min_eigenvalue"), "mu/ell^2",
@@ -151,7 +152,8 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
                            inclusion=cfg.inclusion, order=cfg.order)
     deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
                           initial_step=min(cfg.initial_step, cfg.max_step), max_step=cfg.max_step, min_step=cfg.min_step,
-                          max_steps=cfg.max_steps, follow_unstable=cfg.follow_unstable)
+                          max_steps=cfg.max_steps, follow_unstable=cfg.follow_unstable,
+                          control=cfg.control if cfg.inclusion == "liquid" else None)
     ckpt = _Checkpoint(rd, cfg, model.space.ndof)
     resumed = ckpt.load()
     records: list = []
@@ -240,10 +242,8 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
 
 
 def _fits(ds: xr.Dataset) -> dict:
-    try:
-        from crease.analysis import analyse_branch
-    except ImportError:  # pragma: no cover - analysis is part of the package
-        return {}
+    from crease.analysis import analyse_branch
+
     try:
         return analyse_branch(ds)
     except Exception as exc:  # a fit must not lose a finished run; the reason goes into the summary
@@ -252,14 +252,13 @@ def _fits(ds: xr.Dataset) -> dict:
 
 
 def _figures(rd: io.RunDirectory, ds: xr.Dataset, fits: dict) -> None:
-    try:
-        from crease import plots
-    except ImportError:  # pragma: no cover
-        return
+    from crease import plots
+
     rd.figures.mkdir(exist_ok=True)
     try:
         plots.curvature_figure(ds, fits, rd.figures / "curvature.png")
         plots.profiles_figure(ds, fits, rd.figures / "profiles.png")
+        plots.tip_stretch_figure(ds, fits, rd.figures / "tip_stretch.png")
     except Exception as exc:
         log.warning("figures failed: %s", exc)
 

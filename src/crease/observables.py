@@ -3,7 +3,7 @@
 All in units of ell (lengths) and mu (stresses). The tip curvature kappa is measured by a local fit of
 the deformed surface parametrised by the reference coordinate X along the top boundary: by symmetry
 x(X) = a1 X + a3 X^3 is odd and y(X) = y0 + b2 X^2 + b4 X^4 even, so the curvature at the axis is
-kappa = 2 b2 / a1^2. The window is X <= X_w with x(X_w) = min(w_fit / kappa, 0.1 ell) (iterated to
+kappa = 2 b2 / a1^2; a1 = dx/dX at the axis is the stretch of the surface at the tip. The window is X <= X_w with x(X_w) = min(w_fit / kappa, 0.1 ell) (iterated to
 consistency, w_fit = 0.25), small enough that the truncation error of the quartic is below 1e-4
 relative (it scales as (kappa w)^4), and the fit is declared
 unresolved if fewer than ``min_nodes`` surface nodes fall inside it.
@@ -12,6 +12,7 @@ unresolved if fewer than ``min_nodes`` surface nodes fall inside it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import ngsolve as ngs
@@ -59,12 +60,20 @@ def deflection(y_surface: np.ndarray) -> float:
     return float(-y_surface[0])
 
 
-def tip_curvature(X: np.ndarray, x: np.ndarray, y: np.ndarray, vertices: np.ndarray,
-                  *, window: float = FIT_WINDOW, min_nodes: int = MIN_NODES) -> tuple[float, bool]:
-    """Tip curvature kappa = 2 b2 / a1^2 from odd/even fits of x(X), y(X) (units 1/ell).
+class TipFit(NamedTuple):
+    """The local fit at the tip: curvature kappa [1/ell], surface stretch lambda_tip = a1, resolution."""
 
-    Returns ``(kappa, resolved)``; ``resolved`` is False if the window holds fewer than ``min_nodes``
-    mesh vertices (the tip is then not resolved by the mesh and kappa is a lower bound).
+    kappa: float
+    stretch: float
+    resolved: bool
+
+
+def tip_curvature(X: np.ndarray, x: np.ndarray, y: np.ndarray, vertices: np.ndarray,
+                  *, window: float = FIT_WINDOW, min_nodes: int = MIN_NODES) -> TipFit:
+    """Tip curvature kappa = 2 b2 / a1^2 and tip stretch a1 from odd/even fits of x(X), y(X).
+
+    ``resolved`` is False if the window holds fewer than ``min_nodes`` mesh vertices (the tip is then
+    not resolved by the mesh and kappa is a lower bound).
     """
     # Start from the widest window and shrink it to the tip radius: a window of a few mesh nodes
     # would measure mesh-scale ripples at the tip, not the furrow's curvature.
@@ -82,14 +91,14 @@ def tip_curvature(X: np.ndarray, x: np.ndarray, y: np.ndarray, vertices: np.ndar
         _, b2, _ = np.linalg.lstsq(B, ys, rcond=None)[0]
         new = 2.0 * b2 / a1**2
         if not np.isfinite(new) or new <= 0:
-            return float("nan"), False
+            return TipFit(float("nan"), float(a1), False)
         if kappa is not None and abs(new - kappa) <= 1e-10 * abs(new):
             kappa = new
             break
         kappa = new
     w_ref = X[np.nonzero(x <= min(window / kappa, MAX_WINDOW))[0]].max(initial=0.0)
     resolved = int(np.count_nonzero(vertices <= w_ref)) >= min_nodes
-    return float(kappa), resolved
+    return TipFit(float(kappa), float(a1), resolved)
 
 
 def surface_stretch(X: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:

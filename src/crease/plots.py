@@ -7,7 +7,10 @@
 - :func:`profiles_figure`: paper Fig. 3 -- raw free-surface profiles and the same profiles rescaled
   as ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) on top of the similarity solution
   ``Phi(xi; a)``.
-- :func:`make_figures`: both, into ``<run>/figures/``.
+- :func:`tip_stretch_figure` (beyond the paper): (a) the stretch of the surface at the tip against
+  ``d/ell``, (b) ``(kappa ell)^(-1/2)`` against it with the fitted law ``c (lambda_tip - lambda_*)``;
+  the Biot stretch of the tip surface marked on both.
+- :func:`make_figures`: all of them, into ``<run>/figures/``.
 
 Figures are drawn on :class:`matplotlib.figure.Figure` objects with an explicit Agg canvas, never
 registered with ``pyplot``: nothing depends on (or changes) the global backend, and nothing stays
@@ -45,6 +48,7 @@ DPI = 150
 CURVATURE_FIGSIZE = (4.8, 3.6)
 CURVATURE_FOLD_FIGSIZE = (9.6, 3.6)
 PROFILES_FIGSIZE = (9.6, 3.8)
+TIP_STRETCH_FIGSIZE = (9.6, 3.6)
 FIT_COLOR = "tab:red"
 
 
@@ -163,6 +167,13 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     ax.set_xlabel(r"$d/\ell$")
     ax.set_ylabel(r"$(\kappa\ell)^{-1}$")
     ax.set_ylim(bottom=0)
+    in_window = (d_ell >= window[0]) & (d_ell <= window[1]) if window and all(
+        w is not None and np.isfinite(w) for w in window) else np.zeros(d_ell.size, dtype=bool)
+    if np.any(in_window) and d_ell.size:
+        # the blunt start of a long branch ((kappa ell)^-1 >> 1) would flatten the sharp end
+        top = max(2.0, 3.0 / float(np.min(k_ell[in_window])))
+        if top < float(np.max(1.0 / k_ell)):
+            ax.set_ylim(0.0, top)
     ax.legend(loc="lower left", fontsize=7, frameon=False)
     if not all(map(np.isfinite, (k, d_c, n))):
         return
@@ -353,6 +364,75 @@ def profiles_figure(ds: xr.Dataset, fits: dict, path: Path | str, n_profiles: in
 
 
 # --------------------------------------------------------------------------------------------------
+# beyond the paper: tip curvature against tip stretch
+# --------------------------------------------------------------------------------------------------
+
+
+def build_tip_stretch_figure(ds: xr.Dataset, fits: dict) -> Figure:
+    """The tip-stretch figure as a :class:`~matplotlib.figure.Figure` (see :func:`tip_stretch_figure`)."""
+    fit = _denull(fits or {}).get("tip_stretch") or {}
+    ell = analysis.branch_length_scale(ds)
+    lam = np.asarray(ds["tip_stretch"].values, dtype=float)
+    ok = analysis.usable_steps(ds) & np.isfinite(lam)
+    d_ell = np.asarray(ds["d"].values, dtype=float)[ok] / ell
+    k_ell = np.asarray(ds["kappa"].values, dtype=float)[ok] * ell
+    lam = lam[ok]
+    lam_b = analysis.surface_biot_stretch(str(ds.attrs.get("geometry", "plane")))
+    fig = _new_figure(TIP_STRETCH_FIGSIZE)
+    ax_d, ax_k = fig.subplots(1, 2)
+    _scatter_by_direction(ax_d, d_ell, lam, _deflating(d_ell))
+    ax_d.axhline(lam_b, ls="--", color="0.4", lw=1, label=f"Biot stretch {lam_b:.4f}")
+    ax_d.set_xlabel(r"$d/\ell$")
+    ax_d.set_ylabel(r"tip stretch $\lambda_\mathrm{tip}$")
+    ax_d.legend(loc="upper right", fontsize=7, frameon=False)
+    ax_d.set_title("(a) surface stretch at the tip", fontsize=9, loc="left")
+    k_min = _num(fit, "kappa_ell_min")
+    sharp = k_ell >= (k_min if np.isfinite(k_min) else analysis.TIP_STRETCH_KAPPA_MIN)
+    ax_k.plot(lam[~sharp], k_ell[~sharp] ** -0.5, "o", ms=3, mfc="none", color="0.6",
+              label=r"$\kappa\ell < %g$ (not fitted)" % (k_min if np.isfinite(k_min) else 1))
+    if np.any(sharp):
+        ax_k.plot(lam[sharp], k_ell[sharp] ** -0.5, "o", ms=3.5, color="k", label="fitted steps")
+        # the blunt steps reach (kappa ell)^-1/2 >> 1: keep the sharp end, where the law holds, in view
+        ax_k.set_ylim(0.0, max(1.5, 1.3 * float(np.max(k_ell[sharp] ** -0.5))))
+    c, lam_star = _num(fit, "c"), _num(fit, "lambda_star")
+    if np.isfinite(c) and np.isfinite(lam_star) and np.any(sharp):
+        ll = np.linspace(lam_star, float(np.max(lam[sharp])), 100)
+        k_b = _num(fit, "kappa_ell_at_biot")
+        ax_k.plot(ll, c * (ll - lam_star), "-", color=FIT_COLOR, gid="fit-tip-stretch",
+                  label=(rf"$(\kappa\ell)^{{-1/2}} = {c:.2f}(\lambda_\mathrm{{tip}} - {lam_star:.3f})$"
+                         + (rf", $\kappa\ell = {k_b:.3g}$ at Biot" if np.isfinite(k_b) else "")))
+    ax_k.axvline(lam_b, ls="--", color="0.4", lw=1)
+    ax_k.set_xlabel(r"tip stretch $\lambda_\mathrm{tip}$")
+    ax_k.set_ylabel(r"$(\kappa\ell)^{-1/2}$")
+    if not np.any(sharp):
+        ax_k.set_ylim(bottom=0)
+    ax_k.legend(loc="upper left", fontsize=7, frameon=False)
+    ax_k.set_title("(b) tip curvature against tip stretch", fontsize=9, loc="left")
+    return fig
+
+
+def tip_stretch_figure(ds: xr.Dataset, fits: dict, path: Path | str) -> Path:
+    """Tip curvature against the stretch of the surface at the tip (simulated branches only).
+
+    (a) ``lambda_tip`` against ``d/ell`` (markers as in Fig. 2) with the Biot stretch of the tip
+    surface (dashed; plane strain 0.5437, axisymmetric equibiaxial 0.6661). (b) ``(kappa
+    ell)^(-1/2)`` against ``lambda_tip``: the steps with ``kappa ell`` below the fit's threshold open
+    and grey, the fitted law ``c (lambda_tip - lambda_*)`` in red down to ``lambda_*``, the Biot
+    stretch dashed.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The branch (``branch.nc``, with ``tip_stretch``).
+    fits : dict
+        The fits of :func:`crease.analysis.analyse_branch` (``fits["tip_stretch"]`` may be absent).
+    path : path-like
+        Output PNG.
+    """
+    return _save(build_tip_stretch_figure(ds, fits), Path(path))
+
+
+# --------------------------------------------------------------------------------------------------
 # run directory
 # --------------------------------------------------------------------------------------------------
 
@@ -370,11 +450,14 @@ def load_fits(run: RunDirectory, ds: xr.Dataset) -> dict:
         log.info("%s: fits missing from the summary; computing them from branch.nc", run.path)
         computed = analysis.analyse_branch(ds)
         fits = {**computed, **{k: v for k, v in fits.items() if v}}
+    elif "tip_stretch" in ds.variables and "tip_stretch" not in fits:
+        fits["tip_stretch"] = analysis.tip_stretch_fit(ds)
     return fits
 
 
 def make_figures(run_dir: Path | str) -> list[Path]:
-    """Write ``figures/curvature.png`` (Fig. 2) and ``figures/profiles.png`` (Fig. 3) of a run.
+    """Write ``figures/curvature.png`` (Fig. 2) and ``figures/profiles.png`` (Fig. 3) of a run, and
+    ``figures/tip_stretch.png`` when the branch records the tip stretch (a simulation).
 
     Reads only ``branch.nc`` and ``summary.json`` (fits under ``summary["fits"]``; computed with
     :func:`crease.analysis.analyse_branch` when absent).
@@ -387,5 +470,8 @@ def make_figures(run_dir: Path | str) -> list[Path]:
     run = RunDirectory(Path(run_dir))
     ds = read_dataset(run.branch)
     fits = load_fits(run, ds)
-    return [curvature_figure(ds, fits, run.figures / "curvature.png"),
-            profiles_figure(ds, fits, run.figures / "profiles.png")]
+    out = [curvature_figure(ds, fits, run.figures / "curvature.png"),
+           profiles_figure(ds, fits, run.figures / "profiles.png")]
+    if "tip_stretch" in ds.variables:
+        out.append(tip_stretch_figure(ds, fits, run.figures / "tip_stretch.png"))
+    return out

@@ -108,6 +108,18 @@ def biot_stretch(convention: Convention = "paper") -> float:
     return float(1.0 / paper_stretch(lam_along, convention))
 
 
+def equibiaxial_biot_stretch() -> float:
+    r"""The Biot stretch of a free surface compressed equally in both of its directions (about 0.6662).
+
+    For an incompressible neo-Hookean solid the surface mode in the plane of :math:`\lambda_1` and the
+    normal stretch :math:`\lambda_3` goes unstable at the same ratio :math:`\lambda_1/\lambda_3 = \zeta`
+    as in plane strain (:func:`biot_stretch`); with :math:`\lambda_1 = \lambda_2 = \lambda`,
+    :math:`\lambda_3 = \lambda^{-2}`, so :math:`\lambda = \zeta^{1/3}`. This is the tip of an
+    axisymmetric furrow, whose surface is compressed alike radially and around the axis.
+    """
+    return float(biot_stretch("map") ** (2.0 / 3.0))
+
+
 def reference_angle(theta, stretch: float, convention: Convention = "paper"):
     r"""Reference polar angle :math:`\Theta(\theta)`, continuous branch.
 

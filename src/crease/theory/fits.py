@@ -3,6 +3,9 @@ r"""Fits of the paper's scaling laws, shared by simulation and experiment.
 * :func:`fit_curvature_divergence`: :math:`\kappa = k\ell(d_c - d)^{-n}`, eq. (divergence), ``n`` free
   or fixed (the paper: 2).
 * :func:`fit_fold_length`: :math:`L = c\sqrt{\ell(d - d_0)}`, eq. (L).
+* :func:`fit_tip_stretch_law`: :math:`(\kappa\ell)^{-1/2} = c(\lambda_\mathrm{tip} - \lambda_*)`, the
+  tip curvature of a furrow against the stretch of its surface at the tip (beyond the paper,
+  ``docs/furrow.md``).
 * :func:`fit_power_law`: :math:`y = A x^b` over a range, with the number of decades over which it holds
   within a relative tolerance (e.g. the crease profile :math:`y \propto x^{2/3}` over four decades).
 
@@ -126,6 +129,46 @@ class FoldLengthFit(_ToDict):
 
 
 @dataclass(frozen=True)
+class TipStretchFit(_ToDict):
+    r"""Fit of :math:`(\kappa\ell)^{-1/2} = c(\lambda_\mathrm{tip} - \lambda_*)`.
+
+    Attributes
+    ----------
+    c, c_err
+        Dimensionless slope and its error.
+    lambda_star, lambda_star_err
+        The tip stretch at which the fitted law puts an infinite curvature, and its error.
+    residual
+        RMS of :math:`(\kappa\ell)^{-1/2}` about the fitted line, over the inliers.
+    n_points
+        Number of inliers used.
+    kappa_range
+        :math:`\log_{10}` of the range of :math:`\kappa` over the inliers.
+    inliers
+        Mask of the points used.
+    """
+
+    c: float
+    c_err: float
+    lambda_star: float
+    lambda_star_err: float
+    residual: float
+    n_points: int
+    kappa_range: float
+    inliers: np.ndarray
+
+    def kappa_ell(self, stretch):
+        r""":math:`\kappa\ell = [c(\lambda_\mathrm{tip} - \lambda_*)]^{-2}` (inf at and below :math:`\lambda_*`)."""
+        gap = self.c * (np.asarray(stretch, dtype=float) - self.lambda_star)
+        with np.errstate(divide="ignore"):
+            return np.where(gap > 0.0, 1.0 / np.maximum(gap, 0.0) ** 2, np.inf)
+
+    def stretch_at(self, kappa_ell):
+        r"""The tip stretch at which the law reaches :math:`\kappa\ell`: :math:`\lambda_* + (\kappa\ell)^{-1/2}/c`."""
+        return self.lambda_star + np.asarray(kappa_ell, dtype=float) ** -0.5 / self.c
+
+
+@dataclass(frozen=True)
 class PowerLawFit(_ToDict):
     r"""Fit of :math:`y = A x^b`.
 
@@ -211,7 +254,8 @@ def _robust_fit(residual: Callable[[np.ndarray, np.ndarray], np.ndarray], q0: np
                              xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
 
     plain = solve(np.asarray(q0, dtype=float), everyone, "linear")
-    scale = max(_mad_sigma(plain.fun), 1e-12 * (np.max(np.abs(plain.fun)) + 1e-300))
+    # floored so that 1/scale^2 stays finite when the data fit exactly (zero residuals)
+    scale = max(_mad_sigma(plain.fun), 1e-12 * np.max(np.abs(plain.fun)), 1e-75)
     result = solve(plain.x, everyone, "soft_l1", scale)
     r_all = residual(result.x, everyone)
     mask = np.isfinite(r_all) & (np.abs(r_all) <= reject_sigma * max(_mad_sigma(r_all), 1e-300))
@@ -411,6 +455,54 @@ def fit_fold_length(d, L, ell: float, *, reject_sigma: float = 4.0) -> FoldLengt
         c=float(result.x[0]), c_err=float(err[0]), d0=float(result.x[1] * ell),
         d0_err=float(err[1] * ell), residual=float(np.sqrt(np.mean(result.fun**2))),
         n_points=int(mask.sum()), residuals=residuals, inliers=inliers,
+    )
+
+
+# ---------------------------------------------------------------------------------------------------
+# (kappa ell)^(-1/2) = c (lambda_tip - lambda_*)
+
+
+def fit_tip_stretch_law(stretch, kappa, ell: float, *, reject_sigma: float = 4.0) -> TipStretchFit:
+    r"""Fit the tip curvature of a furrow against the stretch of its surface at the tip.
+
+    Model: :math:`(\kappa\ell)^{-1/2} = c(\lambda_\mathrm{tip} - \lambda_*)`, least squares in
+    :math:`(\kappa\ell)^{-1/2}` (a straight line; the robust procedure of the module). Where the tip
+    stretch falls linearly with the deflection, this is the paper's :math:`\kappa \propto (d_c - d)^{-2}`.
+
+    Parameters
+    ----------
+    stretch
+        Surface stretch at the tip, :math:`dx/dX` at the axis (dimensionless).
+    kappa
+        Tip curvatures, in 1/length; non-finite or non-positive values are ignored.
+    ell
+        The unit of length, in the units of ``1/kappa``.
+    reject_sigma
+        Outlier threshold in standard deviations of the residual.
+    """
+    ell = _check_positive(ell, "ell")
+    stretch, kappa = _as_arrays(stretch, kappa, names=("stretch", "kappa"))
+    valid = np.isfinite(stretch) & np.isfinite(kappa) & (kappa > 0.0)
+    if valid.sum() < 4:
+        raise ConfigError(f"fit_tip_stretch_law needs at least 4 valid points, got {int(valid.sum())}")
+    lam = stretch[valid]
+    eps = (kappa[valid] * ell) ** -0.5
+    slope, intercept = np.polyfit(lam, eps, 1)
+
+    def model_res(q, mask):
+        return eps[mask] - q[0] * (lam[mask] - q[1])
+
+    q0 = np.array([slope, -intercept / slope if slope != 0 else 0.0])
+    result, cov, _, mask = _robust_fit(model_res, q0, lam.size, bounds=None, min_points=4,
+                                       reject_sigma=reject_sigma)
+    err = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    inliers = np.zeros(stretch.size, dtype=bool)
+    inliers[np.flatnonzero(valid)[mask]] = True
+    kin = kappa[inliers]
+    return TipStretchFit(
+        c=float(result.x[0]), c_err=float(err[0]), lambda_star=float(result.x[1]),
+        lambda_star_err=float(err[1]), residual=float(np.sqrt(np.mean(result.fun**2))),
+        n_points=int(mask.sum()), kappa_range=float(np.log10(kin.max() / kin.min())), inliers=inliers,
     )
 
 
