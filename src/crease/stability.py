@@ -16,8 +16,20 @@ Limitation (measured, session 2): shift-invert about zero returns the eigenvalue
 compressed block at lambda = 0.545 these are 0.76, 3.11, 7.01, 12.5 mu/H^2 while mesh-scale modes at
 -549, -258, -199 exist, so a state reached by a jump can be called stable when it is not. Along a
 continuation path an eigenvalue that crosses zero is caught as it passes near zero. A second solve with
-a far negative shift (tried) returned spurious negative values on stable furrow states, since the mass
-pencil is singular on the multipliers; it is not used.
+a far negative shift (tried) returned negative values on stable furrow states; it is not used.
+
+Those far negative values are genuine eigenvalues of the *discrete* constrained Hessian, and they are
+mesh-scale (measured, session 4): the flat block at lambda = 0.70, stable in the continuum and with
+50 and 114 mu/H^2 nearest zero, has eigenvalues -9.5e3, -6.0e4, -1.1e5, -1.7e5 mu/H^2 (mode size about
+1/sqrt(|omega|) ~ the elements) and, by Sylvester's inertia of the 14k-DOF saddle matrix (dense count:
+1726 negative eigenvalues against 1634 multipliers), 92 of them. This is the spurious pressure
+instability of mixed elements under strong compression (Auricchio, Beirao da Veiga, Lovadina & Reali,
+CMAME 2005). It does not spoil the equilibria (they converge under refinement, docs/furrow.md), but it
+rules out an inertia (determinant-sign) count as a stability test: the physical modes are the ones
+nearest zero, followed continuously along the path. A mode local to a sharp tip, whose eigenvalue
+scales as mu kappa^2 with the L2 mass, leaves that window within a step of crossing zero (seen past the
+volume minimum of a furrow, session 4), so a negative eigenvalue seen once marks the branch unstable
+from there on.
 """
 
 from __future__ import annotations
