@@ -147,3 +147,17 @@ def test_summary_json_round_trip_keeps_fits(tmp_path, branch):
     write_json_atomic(run / "summary.json", {"fits": {}})  # no fits stored: recomputed
     again = plots.load_fits(RunDirectory(run), branch)
     assert again["similarity"]["a"] == pytest.approx(fits["similarity"]["a"], rel=1e-12)
+
+
+def test_tip_stretch_figure_draws_the_fitted_law(tmp_path):
+    """A branch that records the tip stretch gets figures/tip_stretch.png, with the law of its fit."""
+    ds = _syn._with_tip_stretch(make_branch(np.random.default_rng(43), crease=False, kappa_noise=0.0))
+    fits = analysis.analyse_branch(ds)
+    run = write_run(tmp_path, ds, {"stop_reason": "done", "fits": fits})
+    paths = plots.make_figures(run)
+    assert paths[-1] == run / "figures" / "tip_stretch.png"
+    _check_png(paths[-1], plots.TIP_STRETCH_FIGSIZE)
+    fig = plots.build_tip_stretch_figure(ds, fits)
+    lam, eps = next(ln for ln in fig.axes[1].lines if ln.get_gid() == "fit-tip-stretch").get_data()
+    np.testing.assert_allclose(eps, 3.4 * (np.asarray(lam) - 0.45), rtol=1e-8, atol=1e-12)
+    assert np.asarray(lam).min() == pytest.approx(0.45)  # drawn down to lambda_*

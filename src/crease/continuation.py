@@ -53,7 +53,7 @@ MIN_FOOT_DET_F = 0.2
 #: stop reasons that are located by refining the step (the others end the run where they occur)
 EVENTS = ("wall_instability", "surface_folding", "loss_of_stability")
 #: Tip control: the stretch x(X_1)/X_1 of the surface vertex nearest X_1 (units of ell) is prescribed;
-#: X_1 is well inside the tip radius (1/kappa > 0.01 ell on every branch measured).
+#: X_1 is well inside the tip radius (1/kappa > 0.019 ell on every stable furrow measured).
 TIP_CONTROL_X = 1e-3
 #: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
 #: the start of the branch (at the turning points measured, 30 to several hundred times).
@@ -276,7 +276,7 @@ class Deflation:
         return abs(self.model.domain.thickness - p[1])
 
     # --- the loop -----------------------------------------------------------------------------
-    # --- control: volume (V/V0 decreasing) or tip deflection (d increasing) --------------------
+    # --- control: volume (V/V0 decreasing), tip deflection d or tip compression (increasing) ------
     def _setup_border(self) -> None:
         """Bordered control: V_target becomes an unknown, one displacement of the surface is prescribed.
 
@@ -480,7 +480,7 @@ class Deflation:
         Detected from the last two accepted steps: the tip stretch falls more than
         ``TURNING_RATIO`` times faster per unit d than over the first deflection-controlled steps.
         """
-        if self.mode != "deflection" or self._slope0 is None or self._before is None:
+        if self.mode != "deflection" or not self._slope0 or self._slope0 < 0 or self._before is None:
             return None
         dd = prev.d - self._before.d
         dlam = self._before.tip_stretch - prev.tip_stretch
