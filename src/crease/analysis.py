@@ -509,6 +509,9 @@ def tip_stretch_fit(ds: xr.Dataset, *,
                     kappa_ell_min: float = TIP_STRETCH_KAPPA_MIN) -> dict[str, Any] | None:
     """Fit ``(kappa ell)^(-1/2) = c (lambda_tip - lambda_*)`` on the sharp usable steps of a branch.
 
+    The steps beyond a minimum of V (``past_volume_minimum``), unstable under volume control, are
+    left out: the fit describes the furrow an experiment can reach.
+
     Where ``lambda_tip`` falls linearly with ``d``, this law is the paper's ``kappa ~ (d_c - d)^-2``;
     ``lambda_*`` is the tip stretch at which it would put the cusp. Evaluated at the Biot stretch of
     the tip surface (:func:`surface_biot_stretch`, geometry from ``ds.attrs["geometry"]``, plane if
@@ -531,6 +534,7 @@ def tip_stretch_fit(ds: xr.Dataset, *,
     ell = branch_length_scale(ds)
     kappa_ell = _step_values(ds, "kappa") * ell
     sel = usable_steps(ds) & np.isfinite(lam) & (kappa_ell >= kappa_ell_min)
+    sel &= ~_flag(ds, "past_volume_minimum") if "past_volume_minimum" in ds.variables else True
     if np.count_nonzero(sel) < MIN_FIT_POINTS:
         log.info("tip-stretch fit: only %d steps with kappa ell >= %g", np.count_nonzero(sel),
                  kappa_ell_min)

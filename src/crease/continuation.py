@@ -58,6 +58,9 @@ TIP_CONTROL_X = 1e-3
 #: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
 #: the start of the branch (at the turning points measured, 30 to several hundred times).
 TURNING_RATIO = 20.0
+#: Between the regular stability checks of a large mesh, one is made whenever kappa has grown by
+#: this factor since the last.
+SHARPENING_RATIO = 1.1
 WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
 
 
@@ -83,6 +86,7 @@ class StepRecord:
     surface_y: np.ndarray = field(repr=False)
     wall_s: float = 0.0
     tip_stretch: float = float("nan")  # surface stretch at the tip (NaN in checkpoints of older versions)
+    past_volume_minimum: bool = False  # the step lies beyond the first minimum of V along the branch
 
 
 @dataclass
@@ -153,6 +157,8 @@ class Deflation:
         self._prev_vt = 0.0
         self._prev_load: float | None = None
         self._slope0: float | None = None  # -d(tip stretch)/dd at the start (turning points in d)
+        self._kappa_checked = math.inf  # kappa at the last accepted step with a stability check
+        self._check_every_step = False  # set once a loss of stability is being located
         self._before: StepRecord | None = None  # the accepted step before the last
 
     # --- load ---------------------------------------------------------------------------------
@@ -171,7 +177,11 @@ class Deflation:
         tip = tip_curvature(self.sampler.X, x, y, self.sampler.vertex_X)
         self._detf.Set(m.det_F())
         min_eig = float("nan")
-        if step > 0 and self.stability_every and step % self.stability_every == 0:
+        # on large meshes the stability is checked every few steps, but at every step once the tip
+        # sharpens fast: the mode that goes unstable there is local to the tip and is seen near zero
+        # only within a step of crossing it (crease.stability)
+        due = self._check_every_step or tip.kappa > SHARPENING_RATIO * self._kappa_checked
+        if step > 0 and self.stability_every and (step % self.stability_every == 0 or due):
             t = time.perf_counter()
             report = self.stability()
             self.timing["stability"] += time.perf_counter() - t
@@ -445,6 +455,8 @@ class Deflation:
                 m.state.vec.data = backup
                 m.v_target.Set(vt_backup)
                 self.step_size *= 0.25
+                # the smaller steps must see the instability too, not only every few steps
+                self._check_every_step = self._check_every_step or stop.reason == "loss_of_stability"
                 continue
             self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
             self._last_step = abs(target - current)
@@ -458,6 +470,8 @@ class Deflation:
                                           "d_over_ell": prev.d, "kappa_ell": prev.kappa})
             if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
                 rec = self._land_on_volume(rec, step) or rec
+            # beyond the minimum of V the furrow is unstable under volume control (the experiment)
+            rec.past_volume_minimum = bool(self.limit_points)
             if on_step is not None:
                 on_step(rec)
             if stop is not None:
@@ -468,6 +482,8 @@ class Deflation:
             elif self._slope0 is None and rec.d > prev.d:
                 self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
             self._before = prev
+            if math.isfinite(rec.min_eigenvalue) and math.isfinite(rec.kappa):
+                self._kappa_checked = rec.kappa
             prev = rec
             if report.iterations <= 4:
                 self.step_size = min(self.step_size * 1.5, max_step)
