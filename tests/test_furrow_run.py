@@ -89,6 +89,7 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     (["--final-volume", "1.5"], "--final-volume"),
     (["--final-volume", "0"], "--final-volume"),
     (["--tip-size", "0"], "--tip-size"),
+    (["--control", "volume"], "--control"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"

@@ -3,10 +3,10 @@
 All in units of ell (lengths) and mu (stresses). The tip curvature kappa is measured by a local fit of
 the deformed surface parametrised by the reference coordinate X along the top boundary: by symmetry
 x(X) = a1 X + a3 X^3 is odd and y(X) = y0 + b2 X^2 + b4 X^4 even, so the curvature at the axis is
-kappa = 2 b2 / a1^2; a1 = dx/dX at the axis is the stretch of the surface at the tip. The window is X <= X_w with x(X_w) = min(w_fit / kappa, 0.1 ell) (iterated to
-consistency, w_fit = 0.25), small enough that the truncation error of the quartic is below 1e-4
-relative (it scales as (kappa w)^4), and the fit is declared
-unresolved if fewer than ``min_nodes`` surface nodes fall inside it.
+kappa = 2 b2 / a1^2; a1 = dx/dX at the axis is the stretch of the surface at the tip. The window is
+X <= X_w with x(X_w) = min(w_fit / kappa, 0.1 ell) (iterated to consistency, w_fit = 0.25), small
+enough that the truncation error of the quartic is below 1e-4 relative (it scales as (kappa w)^4),
+and the fit is declared unresolved if fewer than ``min_nodes`` surface nodes fall inside it.
 """
 
 from __future__ import annotations
