@@ -77,10 +77,11 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     v_ref = ref["volume_fraction"].values[1:][::-1]  # increasing, for the spline; step 0 has no kappa
     inner = (ds["volume_fraction"].values > v_ref[0]) & (ds["volume_fraction"].values < v_ref[-1])
     assert np.count_nonzero(inner) > 5
+    # measured: relative differences 3e-11 (d), 4e-7 (kappa, the spline's error), 2e-10 (P), 5e-11
     for name in ("d", "kappa", "pressure", "tip_stretch"):
         spline = CubicSpline(v_ref, ref[name].values[1:][::-1])
         np.testing.assert_allclose(ds[name].values[inner], spline(ds["volume_fraction"].values[inner]),
-                                   rtol=2e-4, err_msg=name)
+                                   rtol=1e-5, err_msg=name)
 
 
 @pytest.mark.parametrize("args, name", [
