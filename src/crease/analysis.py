@@ -534,7 +534,9 @@ def tip_stretch_fit(ds: xr.Dataset, *,
     ell = branch_length_scale(ds)
     kappa_ell = _step_values(ds, "kappa") * ell
     sel = usable_steps(ds) & np.isfinite(lam) & (kappa_ell >= kappa_ell_min)
-    sel &= ~_flag(ds, "past_volume_minimum") if "past_volume_minimum" in ds.variables else True
+    past = _step_values(ds, "past_volume_minimum")
+    if past is not None:
+        sel &= ~(np.nan_to_num(past, nan=0.0) > 0)
     if np.count_nonzero(sel) < MIN_FIT_POINTS:
         log.info("tip-stretch fit: only %d steps with kappa ell >= %g", np.count_nonzero(sel),
                  kappa_ell_min)

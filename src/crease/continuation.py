@@ -317,11 +317,10 @@ class Deflation:
         return -float(self.border.constraint @ self.model.state.vec.FV().NumPy())
 
     def _control(self, rec: StepRecord) -> float:
+        """The control variable of ``rec``, which is the current state."""
         if self.mode == "arclength":
             return self._s
-        if self.mode == "tip":
-            return self._bordered_control()
-        return rec.volume_fraction if self.mode == "volume" else rec.d
+        return rec.volume_fraction if self.mode == "volume" else self._bordered_control()
 
     def _apply_control(self, target: float) -> None:
         if self.mode == "volume":
@@ -345,7 +344,7 @@ class Deflation:
             return self.solver.solve(step=step)
         return self.solver.solve(step=step, border=self.border)  # deflection or arclength
 
-    def _switch_to_deflection(self, prev: StepRecord, rec: StepRecord) -> None:
+    def _switch_to_bordered(self, prev: StepRecord, rec: StepRecord) -> None:
         """After the first volume step: continue in d (or the tip compression), with step limits
         scaled by its rate of change per unit V/V0 there."""
         dv = prev.volume_fraction - rec.volume_fraction
@@ -477,7 +476,7 @@ class Deflation:
             if stop is not None:
                 return stop
             if self.mode == "volume" and self.control in ("deflection", "tip", "arclength"):
-                self._switch_to_deflection(prev, rec)
+                self._switch_to_bordered(prev, rec)
                 max_step = self._limits[0]
             elif self._slope0 is None and rec.d > prev.d:
                 self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)

@@ -258,9 +258,7 @@ def _figures(rd: io.RunDirectory, ds: xr.Dataset, fits: dict) -> None:
 
     rd.figures.mkdir(exist_ok=True)
     try:
-        plots.curvature_figure(ds, fits, rd.figures / "curvature.png")
-        plots.profiles_figure(ds, fits, rd.figures / "profiles.png")
-        plots.tip_stretch_figure(ds, fits, rd.figures / "tip_stretch.png")
+        plots.write_figures(ds, fits, rd.figures)
     except Exception as exc:
         log.warning("figures failed: %s", exc)
 

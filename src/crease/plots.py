@@ -153,7 +153,8 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     k, d_c, n = _num(fit, "k"), _num(fit, "d_c"), _num(fit, "exponent")
     k2, d_c2 = _num(fit, "k_fixed_exponent"), _num(fit, "d_c_fixed_exponent")
     window = fit.get("window") if fit else None
-    if window and all(w is not None and np.isfinite(w) for w in window):
+    has_window = bool(window) and all(w is not None and np.isfinite(w) for w in window)
+    if has_window:
         ax.axvspan(window[0], window[1], color="0.9", zorder=0, label="fit window")
     lo = float(np.min(d_ell)) if d_ell.size else 0.0
     if all(map(np.isfinite, (k, d_c, n))):
@@ -167,9 +168,8 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     ax.set_xlabel(r"$d/\ell$")
     ax.set_ylabel(r"$(\kappa\ell)^{-1}$")
     ax.set_ylim(bottom=0)
-    in_window = (d_ell >= window[0]) & (d_ell <= window[1]) if window and all(
-        w is not None and np.isfinite(w) for w in window) else np.zeros(d_ell.size, dtype=bool)
-    if np.any(in_window) and d_ell.size:
+    in_window = (d_ell >= window[0]) & (d_ell <= window[1]) if has_window else np.zeros(d_ell.size, bool)
+    if np.any(in_window):
         # the blunt start of a long branch ((kappa ell)^-1 >> 1) would flatten the sharp end
         top = max(2.0, 3.0 / float(np.min(k_ell[in_window])))
         if top < float(np.max(1.0 / k_ell)):
@@ -387,9 +387,10 @@ def build_tip_stretch_figure(ds: xr.Dataset, fits: dict) -> Figure:
     ax_d.legend(loc="upper right", fontsize=7, frameon=False)
     ax_d.set_title("(a) surface stretch at the tip", fontsize=9, loc="left")
     k_min = _num(fit, "kappa_ell_min")
-    sharp = k_ell >= (k_min if np.isfinite(k_min) else analysis.TIP_STRETCH_KAPPA_MIN)
+    k_min = k_min if np.isfinite(k_min) else analysis.TIP_STRETCH_KAPPA_MIN
+    sharp = k_ell >= k_min
     ax_k.plot(lam[~sharp], k_ell[~sharp] ** -0.5, "o", ms=3, mfc="none", color="0.6",
-              label=r"$\kappa\ell < %g$ (not fitted)" % (k_min if np.isfinite(k_min) else 1))
+              label=rf"$\kappa\ell < {k_min:g}$ (not fitted)")
     if np.any(sharp):
         ax_k.plot(lam[sharp], k_ell[sharp] ** -0.5, "o", ms=3.5, color="k", label="fitted steps")
         # the blunt steps reach (kappa ell)^-1/2 >> 1: keep the sharp end, where the law holds, in view
@@ -469,9 +470,15 @@ def make_figures(run_dir: Path | str) -> list[Path]:
     """
     run = RunDirectory(Path(run_dir))
     ds = read_dataset(run.branch)
-    fits = load_fits(run, ds)
-    out = [curvature_figure(ds, fits, run.figures / "curvature.png"),
-           profiles_figure(ds, fits, run.figures / "profiles.png")]
+    return write_figures(ds, load_fits(run, ds), run.figures)
+
+
+def write_figures(ds: xr.Dataset, fits: dict, directory: Path | str) -> list[Path]:
+    """``curvature.png``, ``profiles.png`` and, if ``ds`` records the tip stretch, ``tip_stretch.png``
+    of a branch and its fits, into ``directory``."""
+    directory = Path(directory)
+    out = [curvature_figure(ds, fits, directory / "curvature.png"),
+           profiles_figure(ds, fits, directory / "profiles.png")]
     if "tip_stretch" in ds.variables:
-        out.append(tip_stretch_figure(ds, fits, run.figures / "tip_stretch.png"))
+        out.append(tip_stretch_figure(ds, fits, directory / "tip_stretch.png"))
     return out
