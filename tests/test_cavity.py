@@ -6,6 +6,7 @@ import pytest
 from crease.continuation import Deflation
 from crease.exact import cavity_pressure
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
+from crease.materials import Gent, NeoHookean
 from crease.model import InclusionModel
 
 
@@ -19,11 +20,26 @@ def test_exact_cavity_limits():
     assert cavity_pressure(1e12, "axisym") == pytest.approx(2.5, rel=1e-3)
 
 
-def _deflate_small_cavity(geometry, wall_tension=0.0):
+@pytest.mark.parametrize("geometry", ["plane", "axisym"])
+def test_gent_cavity_law(geometry):
+    v = np.array([0.5, 0.8, 0.99, 1.5])
+    # the quadrature reproduces the neo-Hookean closed form as J_m -> infinity
+    np.testing.assert_allclose(cavity_pressure(v, geometry, Gent(jm=1e9)), cavity_pressure(v, geometry),
+                               rtol=1e-8)
+    # small strain: the same shear modulus as the neo-Hookean solid
+    assert cavity_pressure(1 - 1e-6, geometry, Gent(jm=2.0)) == pytest.approx(cavity_pressure(1 - 1e-6, geometry),
+                                                                             rel=1e-5)
+    # strain stiffening: a larger suction for the same deflation, growing as the wall nears locking
+    stiff = cavity_pressure(0.5, geometry, Gent(jm=2.0)) / cavity_pressure(0.5, geometry)
+    assert stiff > cavity_pressure(0.8, geometry, Gent(jm=2.0)) / cavity_pressure(0.8, geometry) > 1.0
+
+
+def _deflate_small_cavity(geometry, wall_tension=0.0, material=NeoHookean()):
     """R = ell / 20, centre 1 ell above the bottom, deflated to V/V0 = 0.5: (model, step records)."""
     dom = InclusionDomain(radius=0.05, center_height=1.0, half_width=2.0)
     mesh = inclusion_mesh(dom, tip_size=0.05, surface_size=0.1, inclusion_size=0.002)
-    model = InclusionModel(mesh=mesh, domain=dom, geometry=geometry, wall_tension=wall_tension)
+    model = InclusionModel(mesh=mesh, domain=dom, geometry=geometry, wall_tension=wall_tension,
+                           material=material)
     run = Deflation(model, final_volume=0.5, max_curvature=1e9, initial_step=0.05, max_step=0.05,
                     min_step=1e-4, max_steps=100)
     seen = []
@@ -33,17 +49,18 @@ def _deflate_small_cavity(geometry, wall_tension=0.0):
 
 
 @pytest.mark.parametrize("geometry", ["plane", "axisym"])
-def test_small_deep_cavity_matches_infinite_medium(geometry):
+@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=2.0)], ids=["neo-hookean", "gent"])
+def test_small_deep_cavity_matches_infinite_medium(geometry, material):
     # R = ell / 20, centre 1 ell above the bottom: the walls and the free surface sit 20 radii away;
     # their influence scales as (R/distance)^2 ~ 3e-3 of the pressure, and is the error floor here.
-    model, seen = _deflate_small_cavity(geometry)
+    model, seen = _deflate_small_cavity(geometry, material=material)
     v = np.array([r.volume_fraction for r in seen])
     p = np.array([r.pressure for r in seen])
     assert v[-1] == pytest.approx(0.5)
     # the measured volume is the prescribed one
     assert np.allclose([r.volume / model.reference_volume for r in seen], v, rtol=1e-9)
-    rel = np.abs(p / cavity_pressure(v, geometry) - 1)
-    # issue: within 1 %; measured 3e-4 (plane) and 1e-4 (axisym) on this mesh
+    rel = np.abs(p / cavity_pressure(v, geometry, material) - 1)
+    # issue: within 1 %; measured 3e-4 (plane) and 1e-4 (axisym) on this mesh, neo-Hookean and Gent
     assert rel.max() < 1e-3, rel
 
 

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
-from crease.materials import NeoHookean
+from crease.materials import Gent, NeoHookean
 from crease.model import InclusionModel, bulk_lagrangian_density
 from crease.solver import NewtonSolver
 
 
-def _block(geometry):
+def _block(geometry, material=NeoHookean()):
     """Unit block [0.2, 1.2] x [0, 1] (off the axis for axisymmetry): left and right edges displaced
     along X (free along Y), bottom on rollers, top traction-free."""
     wp = occ.WorkPlane()
@@ -25,27 +25,33 @@ def _block(geometry):
     X = ngs.FESpace([vx, vy, ngs.H1(mesh, order=1)])
     a = ngs.BilinearForm(X, symmetric=True)
     tr = X.TrialFunction()
-    a += ngs.Variation(bulk_lagrangian_density(geometry, NeoHookean(), tr[0], tr[1], tr[2]) * ngs.dx)
+    a += ngs.Variation(bulk_lagrangian_density(geometry, material, tr[0], tr[1], tr[2]) * ngs.dx)
     return mesh, a, ngs.GridFunction(X)
 
 
-def _exact(geometry, lam):
+def _exact(geometry, lam, material):
+    """sigma = 2 W'(I1) F F^T - p I; the traction-free top (sigma_yy = 0) fixes p."""
     if geometry == "plane":
-        # x = lam X, y = Y / lam: isochoric; traction-free top gives p = mu / lam^2
-        return (lam - 1) * ngs.x, (1 / lam - 1) * ngs.y, 1 / lam**2
-    # r = lam R, z = Z / lam^2 (radial = hoop = lam): isochoric, sigma_rr = sigma_tt; p = mu / lam^4
-    return (lam - 1) * ngs.x, (1 / lam**2 - 1) * ngs.y, 1 / lam**4
+        # x = lam X, y = Y / lam: isochoric; p = 2 W'(I1) / lam^2 (mu / lam^2 neo-Hookean)
+        i1 = lam**2 + lam**-2 + 1
+        return (lam - 1) * ngs.x, (1 / lam - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**2
+    # r = lam R, z = Z / lam^2 (radial = hoop = lam): isochoric, sigma_rr = sigma_tt; p = 2 W' / lam^4
+    i1 = 2 * lam**2 + lam**-4
+    return (lam - 1) * ngs.x, (1 / lam**2 - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**4
 
 
 @pytest.mark.parametrize("geometry", ["plane", "axisym"])
 @pytest.mark.parametrize("stretch", [0.7, 1.3])
-def test_homogeneous_stretch_is_reproduced_to_round_off(geometry, stretch):
-    mesh, a, gf = _block(geometry)
+@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=3.0)], ids=["neo-hookean", "gent"])
+def test_homogeneous_stretch_is_reproduced_to_round_off(geometry, stretch, material):
+    # Gent J_m = 3: at the axisymmetric stretch 0.7, I1 - 3 = 2.1 is 70 % of the way to locking, so the
+    # secant modulus 2 W'(I1) is 3.4 mu and the test sees the stiffening
+    mesh, a, gf = _block(geometry, material)
     solver = NewtonSolver(a, gf)
     # ramp the boundary stretch; each increment of the Dirichlet data is lifted into the interior
     # (u_x extended affinely; u_y and p are left to Newton)
     for lam in np.linspace(1, stretch, 5)[1:]:
-        uxe, uye, pe = _exact(geometry, lam)
+        uxe, uye, pe = _exact(geometry, lam, material)
         gf.components[0].Set(uxe)
         solver.solve()
     err = lambda f, e: math.sqrt(ngs.Integrate((f - e) ** 2, mesh))  # noqa: E731

@@ -13,6 +13,7 @@ from typing import Any, Literal
 
 from crease.errors import ConfigError
 from crease.geometry.inclusion import InclusionDomain
+from crease.materials import Material, make_material
 
 PRESETS: dict[str, dict[str, Any]] = {
     # Paper Fig. 2: axisymmetric cavity, mu = 1 kPa, R = 2.1 mm, ell = 2.4 mm.
@@ -35,6 +36,9 @@ class FurrowConfig:
 
     geometry: Literal["plane", "axisym"] = "axisym"
     inclusion: Literal["liquid", "contracting"] = "liquid"
+    # the gel: "neo-hookean" (the paper) or "gent", strain-stiffening with locking at I1 - 3 = gent_jm
+    material: Literal["neo-hookean", "gent"] = "neo-hookean"
+    gent_jm: float | None = None  # J_m of the Gent material (dimensionless)
     radius: float = 2.1  # R [mm]
     gap: float = 2.4  # ell [mm]
     modulus: float = 1000.0  # mu [Pa]
@@ -95,6 +99,12 @@ class FurrowConfig:
         need(self.geometry in ("plane", "axisym"), "geometry", "'plane' or 'axisym'", self.geometry)
         need(self.inclusion in ("liquid", "contracting"), "inclusion", "'liquid' or 'contracting'",
              self.inclusion)
+        need(self.material in ("neo-hookean", "gent"), "material", "'neo-hookean' or 'gent'", self.material)
+        if self.material == "gent":
+            need(self.gent_jm is not None and finite(self.gent_jm) and self.gent_jm > 0, "gent-jm",
+                 "> 0 for the Gent material", self.gent_jm)
+        else:
+            need(self.gent_jm is None, "gent-jm", "unset unless --material gent", self.gent_jm)
         need(self.control in ("deflection", "tip"), "control", "'deflection' or 'tip'", self.control)
         need(finite(self.radius) and self.radius > 0, "radius", "> 0 mm", self.radius)
         need(finite(self.gap) and self.gap > 0, "gap", "> 0 mm", self.gap)
@@ -139,6 +149,11 @@ class FurrowConfig:
     def domain(self) -> InclusionDomain:
         return InclusionDomain(radius=self.radius / self.gap, center_height=self.center_height / self.gap,
                                half_width=self.half_width / self.gap)
+
+    @property
+    def gel(self) -> "Material":
+        """The strain energy, in units of mu."""
+        return make_material(self.material, mu=1.0, jm=self.gent_jm)
 
     @property
     def wall_tension_nd(self) -> float:

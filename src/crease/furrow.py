@@ -151,7 +151,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
     t_mesh = time.perf_counter() - t
     model = InclusionModel(mesh=mesh, domain=domain, geometry=cfg.geometry,
                            surface_tension=cfg.surface_tension_nd, wall_tension=cfg.wall_tension_nd,
-                           inclusion=cfg.inclusion, order=cfg.order)
+                           inclusion=cfg.inclusion, order=cfg.order, material=cfg.gel)
     deflation = Deflation(model, final_volume=cfg.final_volume, max_curvature=cfg.max_curvature,
                           initial_step=min(cfg.initial_step, cfg.max_step), max_step=cfg.max_step, min_step=cfg.min_step,
                           max_steps=cfg.max_steps, follow_unstable=cfg.follow_unstable,

@@ -18,6 +18,8 @@ def furrow(
     preset: str = typer.Option("fig2", help="Named configuration: fig2, fig2-plane, sharpening."),
     geometry: Optional[str] = typer.Option(None, help="plane | axisym"),
     inclusion: Optional[str] = typer.Option(None, help="liquid (uniform pressure) | contracting (driven wall)"),
+    material: Optional[str] = typer.Option(None, help="Gel: neo-hookean (the paper) | gent (strain-stiffening)."),
+    gent_jm: Optional[float] = typer.Option(None, help="Gent locking value J_m of I1 - 3 (with --material gent)."),
     radius: Optional[float] = typer.Option(None, help="Inclusion radius R (mm)."),
     gap: Optional[float] = typer.Option(None, help="Gap ell between inclusion top and free surface (mm)."),
     modulus: Optional[float] = typer.Option(None, help="Shear modulus mu (Pa)."),
@@ -46,7 +48,8 @@ def furrow(
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     try:
         cfg = FurrowConfig.from_preset(
-            preset, geometry=geometry, inclusion=inclusion, radius=radius, gap=gap, modulus=modulus,
+            preset, geometry=geometry, inclusion=inclusion, material=material, gent_jm=gent_jm,
+            radius=radius, gap=gap, modulus=modulus,
             surface_tension=surface_tension, wall_tension=wall_tension, half_width=half_width, center_height=center_height,
             tip_size=tip_size, surface_size=surface_size, max_curvature=max_curvature,
             final_volume=final_volume, max_steps=max_steps, max_step=max_step, refine_width=refine_width,

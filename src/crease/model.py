@@ -22,12 +22,12 @@ import ngsolve as ngs
 from crease.geometry.inclusion import InclusionDomain
 from crease.kinematics import Geometry, cofactor, in_plane_gradient, invariants, measure_weight
 from crease.kinematics import out_of_plane_stretch, surface_weight
-from crease.materials import NeoHookean, mixed_energy_density
+from crease.materials import Material, NeoHookean, mixed_energy_density
 
 InclusionModelName = Literal["liquid", "contracting"]
 
 
-def bulk_lagrangian_density(geometry: Geometry, material: NeoHookean, ux, uy, p):
+def bulk_lagrangian_density(geometry: Geometry, material: Material, ux, uy, p):
     """[W(I1) - p (J - 1)] times the whole-body measure weight, per unit reference area of the half-model."""
     F = in_plane_gradient(ux, uy)
     i1, j = invariants(F, out_of_plane_stretch(geometry, ux))
@@ -52,7 +52,7 @@ class InclusionModel:
     wall_tension: float = 0.0  # gamma_w / (mu ell), gel-liquid on the inclusion wall
     inclusion: InclusionModelName = "liquid"
     order: int = 2
-    material: NeoHookean = NeoHookean()
+    material: Material = NeoHookean()
 
     def __post_init__(self) -> None:
         mesh, k = self.mesh, self.order
@@ -191,7 +191,8 @@ class InclusionModel:
     def cauchy_stress(self):
         ux, uy = self.state.components[0], self.state.components[1]
         F = self._F(ux, uy)
-        return self.material.mu * F * F.trans - self.solid_pressure * ngs.Id(2)
+        i1, _ = invariants(F, out_of_plane_stretch(self.geometry, ux))
+        return 2.0 * self.material.dW_dI1(i1) * F * F.trans - self.solid_pressure * ngs.Id(2)
 
     def det_F(self):
         ux, uy = self.state.components[0], self.state.components[1]
