@@ -408,3 +408,56 @@ def test_no_tip_stretch_fit_without_the_tip_stretch():
     ds = make_branch(np.random.default_rng(13), crease=False)  # an experiment: no material coordinates
     assert analysis.tip_stretch_fit(ds) is None
     assert "tip_stretch" not in analysis.analyse_branch(ds)
+
+
+# --------------------------------------------------------------------------------------------------
+# the branch beyond a minimum of V (--follow-unstable)
+# --------------------------------------------------------------------------------------------------
+
+A_RETURN = 0.3  # opening of the synthetic profiles beyond the minimum of V (not the furrow's A)
+
+
+def _with_return_branch(ds: xr.Dataset, flagged: bool = True) -> xr.Dataset:
+    """The furrow followed past a minimum of V: d turns back from D_B while kappa keeps growing (x10),
+    the profiles cusp curves of another opening; flagged ``past_volume_minimum`` like the solver's."""
+    d_ell = np.linspace(D_B - 0.002, D_B - 0.02, 10)
+    k_ell = float(furrow_kappa_ell(np.array(D_B))) * np.geomspace(1.2, 12.0, d_ell.size)
+    xy = [cusp_curve(S_NODES, k ** -0.5, A_RETURN) for k in k_ell]
+    x = np.array([np.asarray(p[0], float) for p in xy]) * ELL
+    y = np.array([np.asarray(p[1], float) for p in xy]) * ELL - d_ell[:, None] * ELL
+    extra = xr.Dataset({
+        "d": ("step", d_ell * ELL), "kappa": ("step", k_ell / ELL),
+        "fold_length": ("step", np.zeros(d_ell.size)), "converged": ("step", np.ones(d_ell.size, bool)),
+        "surface_x": (("step", "node"), x), "surface_y": (("step", "node"), y)})
+    out = xr.concat([ds, extra], dim="step", data_vars="all")
+    past = np.r_[np.zeros(ds.sizes["step"]), np.full(d_ell.size, 1.0 if flagged else 0.0)]
+    out["past_volume_minimum"] = ("step", past, {"units": "1"})
+    for name in ds.data_vars:
+        out[name].attrs = ds[name].attrs
+    out.attrs = ds.attrs
+    return out
+
+
+def test_steps_beyond_the_volume_minimum_are_fitted_apart(tmp_path):
+    clean = make_branch(np.random.default_rng(21), crease=False)
+    ds = read_dataset(write_run(tmp_path, _with_return_branch(clean)) / "branch.nc")
+    past = analysis.beyond_volume_minimum(ds)
+    assert past.sum() == 10 and not past[: clean.sizes["step"]].any()
+    assert not (analysis.usable_steps(ds) & past).any()
+    assert (analysis.usable_steps(ds, include_unstable=True) & past).sum() == 10
+    # the laws of the paper see the stable furrow only: the same fits as without the return branch
+    ref_c, fit_c = analysis.curvature_fits(clean), analysis.curvature_fits(ds)
+    assert fit_c["exponent"] == pytest.approx(ref_c["exponent"], rel=1e-12)
+    assert fit_c["window"][1] == pytest.approx(D_B, abs=1e-12)
+    assert analysis.similarity_fit(ds)["a"] == pytest.approx(analysis.similarity_fit(clean)["a"], rel=1e-12)
+    # ... and the return branch is summarised on its own, with its own opening
+    beyond = analysis.analyse_branch(ds)["beyond_volume_minimum"]
+    assert beyond["n_steps"] == 10
+    assert beyond["kappa_ell_max"] == pytest.approx(12.0 * float(furrow_kappa_ell(np.array(D_B))), rel=1e-12)
+    assert beyond["d_over_ell_max"] == pytest.approx(D_B - 0.002, abs=1e-12)
+    assert beyond["d_over_ell_final"] == pytest.approx(D_B - 0.02, abs=1e-12)
+    assert beyond["similarity"]["a"] == pytest.approx(A_RETURN, rel=1e-6)
+    assert "beyond_volume_minimum" not in analysis.analyse_branch(clean)
+    # unflagged, the same steps would corrupt the divergence fit: the flag is what keeps it clean
+    mixed = analysis.curvature_fits(_with_return_branch(clean, flagged=False))
+    assert abs(mixed["exponent"] - ref_c["exponent"]) > 0.3

@@ -161,3 +161,18 @@ def test_tip_stretch_figure_draws_the_fitted_law(tmp_path):
     lam, eps = next(ln for ln in fig.axes[1].lines if ln.get_gid() == "fit-tip-stretch").get_data()
     np.testing.assert_allclose(eps, 3.4 * (np.asarray(lam) - 0.45), rtol=1e-8, atol=1e-12)
     assert np.asarray(lam).min() == pytest.approx(0.45)  # drawn down to lambda_*
+
+
+def test_steps_beyond_the_volume_minimum_are_drawn_apart():
+    """The return branch of a --follow-unstable run is shown (open triangles), not fitted."""
+    clean = make_branch(np.random.default_rng(44), crease=False)
+    ds = _syn._with_return_branch(clean)
+    fits = analysis.analyse_branch(ds)
+    main = plots.build_curvature_figure(ds, fits).axes[0]
+    d, inv_k = next(ln for ln in main.lines if ln.get_gid() == "beyond-volume-minimum").get_data()
+    past = analysis.beyond_volume_minimum(ds)
+    np.testing.assert_allclose(d, ds["d"].values[past] / ELL)
+    np.testing.assert_allclose(inv_k, 1.0 / (ds["kappa"].values[past] * ELL))
+    # the stable points drawn as before: none of the return branch among them
+    stable = [ln for ln in main.lines if ln.get_label() == "deflation"]
+    assert stable and np.asarray(stable[0].get_xdata()).size == clean.sizes["step"]

@@ -32,7 +32,9 @@ tip sharpens), so by default only the sharp end of the branch is used:
 
 A step is *usable* if ``d`` and ``kappa`` are finite, ``kappa > 0``, it is not flagged unconverged
 (variable ``converged``, if present) nor its curvature unresolved (``kappa_resolved``, if present),
-and it is not a crease (``fold_length > 0``, if present).
+it is not a crease (``fold_length > 0``, if present) and it does not lie beyond a minimum of V
+(``past_volume_minimum``, if present: unstable under volume control, summarised apart by
+:func:`beyond_volume_minimum_fit`).
 """
 
 from __future__ import annotations
@@ -122,14 +124,28 @@ def converged_steps(ds: xr.Dataset) -> np.ndarray:
     return _flag(ds, "converged")
 
 
-def usable_steps(ds: xr.Dataset) -> np.ndarray:
+def beyond_volume_minimum(ds: xr.Dataset) -> np.ndarray:
+    """Boolean mask over ``step``: the steps beyond the first minimum of V along the branch.
+
+    Variable ``past_volume_minimum`` of the furrow solver (all False if absent: an experiment).
+    Those states are unstable under volume control (the experiment jumps at the minimum of V).
+    """
+    if "past_volume_minimum" not in ds.variables:
+        return np.zeros(ds.sizes["step"], dtype=bool)
+    return _flag(ds, "past_volume_minimum")
+
+
+def usable_steps(ds: xr.Dataset, *, include_unstable: bool = False) -> np.ndarray:
     """Boolean mask over ``step``: the furrow steps a fit of ``kappa`` may use.
 
     A step is usable if ``d`` and ``kappa`` are finite, ``kappa > 0``, the step is not flagged
     unconverged (variable ``converged``, when present), its curvature is not flagged unresolved
     (variable ``kappa_resolved`` of the furrow solver, when present: the tip-fit window held too
-    few mesh nodes, so ``kappa`` is only a lower bound) and it is not a crease (``fold_length > 0``,
-    when present; a crease has no finite tip curvature).
+    few mesh nodes, so ``kappa`` is only a lower bound), it is not a crease (``fold_length > 0``,
+    when present; a crease has no finite tip curvature) and, unless ``include_unstable``, it does
+    not lie beyond a minimum of V (:func:`beyond_volume_minimum`): there ``d`` turns back while
+    ``kappa`` keeps growing, so ``kappa(d)`` has two branches and the laws of the paper, fitted on
+    both at once, would describe neither.
     """
     d = _step_values(ds, "d")
     kappa = _step_values(ds, "kappa")
@@ -140,6 +156,8 @@ def usable_steps(ds: xr.Dataset) -> np.ndarray:
     fold = _step_values(ds, "fold_length")
     if fold is not None:
         ok &= ~(np.nan_to_num(fold, nan=0.0) > 0)
+    if not include_unstable:
+        ok &= ~beyond_volume_minimum(ds)
     return ok
 
 
@@ -205,12 +223,13 @@ def spread_in_log(values: np.ndarray, n: int) -> np.ndarray:
     return picked[np.argsort(values[picked])]
 
 
-def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *,
-                  decades: float = KAPPA_DECADES) -> np.ndarray:
+def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *, decades: float = KAPPA_DECADES,
+                  candidates: np.ndarray | None = None) -> np.ndarray:
     """Step indices of the profiles of the similarity collapse, sorted by increasing ``kappa``.
 
-    Up to ``n_profiles`` usable steps (:func:`usable_steps`) that have a surface profile, spread
-    evenly in ``log kappa`` over the sharp end of the branch (:func:`sharp_end` with ``decades``).
+    Up to ``n_profiles`` usable steps (:func:`usable_steps`, or the mask ``candidates`` instead) that
+    have a surface profile, spread evenly in ``log kappa`` over the sharp end of the branch
+    (:func:`sharp_end` with ``decades``).
     """
     if "surface_x" not in ds.variables or "surface_y" not in ds.variables:
         return np.zeros(0, dtype=int)
@@ -218,7 +237,7 @@ def profile_steps(ds: xr.Dataset, n_profiles: int = 8, *,
     sx = np.asarray(ds["surface_x"].transpose("step", ...).values, dtype=float)
     sy = np.asarray(ds["surface_y"].transpose("step", ...).values, dtype=float)
     has_profile = (np.sum(np.isfinite(sx) & np.isfinite(sy), axis=1) >= MIN_PROFILE_POINTS)
-    ok = usable_steps(ds) & has_profile
+    ok = (usable_steps(ds) if candidates is None else np.asarray(candidates, dtype=bool)) & has_profile
     sharp = np.flatnonzero(sharp_end(kappa, ok, decades=decades, min_points=n_profiles))
     return sharp[spread_in_log(kappa[sharp], n_profiles)]
 
@@ -367,7 +386,8 @@ def _nan_similarity() -> dict[str, Any]:
 
 
 def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MAX,
-                   x_max: float = X_MAX, kappa_decades: float = KAPPA_DECADES) -> dict[str, Any]:
+                   x_max: float = X_MAX, kappa_decades: float = KAPPA_DECADES,
+                   candidates: np.ndarray | None = None) -> dict[str, Any]:
     """Fit one opening parameter ``a`` to the rescaled furrow profiles, paper eqs. (3)-(4).
 
     Each selected profile (:func:`profile_steps`) is measured from its tip (:func:`tip_profile`),
@@ -394,6 +414,8 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
         Largest ``|x|/ell`` fitted.
     kappa_decades : float
         Width of the sharp end of the branch, in decades of ``kappa``.
+    candidates : ndarray of bool, optional
+        The steps to choose the profiles from (default :func:`usable_steps`).
 
     Returns
     -------
@@ -420,7 +442,7 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
     """
     ell = branch_length_scale(ds)
     profiles, kappas, steps = [], [], []
-    for step in profile_steps(ds, n_profiles, decades=kappa_decades):
+    for step in profile_steps(ds, n_profiles, decades=kappa_decades, candidates=candidates):
         kappa_ell = float(ds["kappa"].values[step]) * ell
         x, y = tip_profile(ds, int(step))
         x, y = similarity_window(x, y, kappa_ell, xi_max=xi_max, x_max=x_max)
@@ -509,8 +531,8 @@ def tip_stretch_fit(ds: xr.Dataset, *,
                     kappa_ell_min: float = TIP_STRETCH_KAPPA_MIN) -> dict[str, Any] | None:
     """Fit ``(kappa ell)^(-1/2) = c (lambda_tip - lambda_*)`` on the sharp usable steps of a branch.
 
-    The steps beyond a minimum of V (``past_volume_minimum``), unstable under volume control, are
-    left out: the fit describes the furrow an experiment can reach.
+    The steps beyond a minimum of V, unstable under volume control, are left out
+    (:func:`usable_steps`): the fit describes the furrow an experiment can reach.
 
     Where ``lambda_tip`` falls linearly with ``d``, this law is the paper's ``kappa ~ (d_c - d)^-2``;
     ``lambda_*`` is the tip stretch at which it would put the cusp. Evaluated at the Biot stretch of
@@ -534,9 +556,6 @@ def tip_stretch_fit(ds: xr.Dataset, *,
     ell = branch_length_scale(ds)
     kappa_ell = _step_values(ds, "kappa") * ell
     sel = usable_steps(ds) & np.isfinite(lam) & (kappa_ell >= kappa_ell_min)
-    past = _step_values(ds, "past_volume_minimum")
-    if past is not None:
-        sel &= ~(np.nan_to_num(past, nan=0.0) > 0)
     if np.count_nonzero(sel) < MIN_FIT_POINTS:
         log.info("tip-stretch fit: only %d steps with kappa ell >= %g", np.count_nonzero(sel),
                  kappa_ell_min)
@@ -557,6 +576,39 @@ def tip_stretch_fit(ds: xr.Dataset, *,
     return out
 
 
+def beyond_volume_minimum_fit(ds: xr.Dataset) -> dict[str, Any] | None:
+    """The branch beyond the minimum of V (``--follow-unstable``): how far it sharpens, and its collapse.
+
+    These states are unstable under volume control, so the paper's fits leave them out
+    (:func:`usable_steps`); here they are summarised apart. ``d`` turns back on them while ``kappa``
+    grows (``docs/furrow.md``), so no divergence law in ``d`` is fitted; the similarity fit
+    (:func:`similarity_fit`) on their sharp end tests whether the profiles approach a cusp of
+    fixed opening (``a_by_profile`` settling, ``residual_by_profile`` falling).
+
+    Returns
+    -------
+    dict or None
+        ``n_steps``, ``kappa_ell_max``, ``d_over_ell_max`` and ``d_over_ell_final``,
+        ``volume_fraction_min`` and ``volume_fraction_final``, ``similarity`` (as
+        :func:`similarity_fit`); None with fewer than ``MIN_FIT_POINTS`` usable such steps.
+    """
+    sel = usable_steps(ds, include_unstable=True) & beyond_volume_minimum(ds)
+    idx = np.flatnonzero(sel)
+    if idx.size < MIN_FIT_POINTS:
+        return None
+    ell = branch_length_scale(ds)
+    d_ell = _step_values(ds, "d")[idx] / ell
+    kappa_ell = _step_values(ds, "kappa")[idx] * ell
+    v = _step_values(ds, "volume_fraction")
+    out = {"n_steps": int(idx.size), "kappa_ell_max": float(np.max(kappa_ell)),
+           "d_over_ell_max": float(np.max(d_ell)), "d_over_ell_final": float(d_ell[-1]),
+           "volume_fraction_min": math.nan if v is None else float(np.min(v[idx])),
+           "volume_fraction_final": math.nan if v is None else float(v[idx[-1]]),
+           "similarity": similarity_fit(ds, candidates=sel)}
+    log.info("beyond the minimum of V: %d steps to kappa ell = %.4g", idx.size, out["kappa_ell_max"])
+    return out
+
+
 def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     """All fits of one branch, with default windows: the ``fits`` entry of ``summary.json``.
 
@@ -565,10 +617,13 @@ def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     dict
         ``{"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}``, plus
         ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS``
-        creased steps and ``"tip_stretch": tip_stretch_fit(ds)`` when it records the tip stretch.
+        creased steps, ``"tip_stretch": tip_stretch_fit(ds)`` when it records the tip stretch and
+        ``"beyond_volume_minimum": beyond_volume_minimum_fit(ds)`` when it was followed past a
+        minimum of V.
     """
     out: dict[str, Any] = {"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}
-    for name, fit in (("fold_length", fold_length_fit(ds)), ("tip_stretch", tip_stretch_fit(ds))):
+    for name, fit in (("fold_length", fold_length_fit(ds)), ("tip_stretch", tip_stretch_fit(ds)),
+                      ("beyond_volume_minimum", beyond_volume_minimum_fit(ds))):
         if fit is not None:
             out[name] = fit
     return out

@@ -106,6 +106,14 @@ def _scatter_by_direction(ax, x: np.ndarray, y: np.ndarray, deflating: np.ndarra
                 label=f"{label} re-inflation".strip())
 
 
+UNSTABLE_LABEL = "beyond the minimum of V"
+
+
+def _beyond_volume_minimum(ds: xr.Dataset) -> np.ndarray:
+    """The usable steps beyond the minimum of V (unstable under volume control; not fitted)."""
+    return analysis.usable_steps(ds, include_unstable=True) & analysis.beyond_volume_minimum(ds)
+
+
 def _save(fig: Figure, path: Path) -> Path:
     """Write ``fig`` as PNG at ``DPI`` through a temporary file in the same directory."""
     path = Path(path)
@@ -150,6 +158,11 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     k_ell = np.asarray(ds["kappa"].values, dtype=float)[usable] * ell
     defl = _deflating(d_ell)
     _scatter_by_direction(ax, d_ell, 1.0 / k_ell, defl)
+    past = _beyond_volume_minimum(ds)
+    if np.any(past):
+        ax.plot(np.asarray(ds["d"].values, dtype=float)[past] / ell,
+                1.0 / (np.asarray(ds["kappa"].values, dtype=float)[past] * ell), "^", ms=3, mfc="none",
+                color="0.5", gid="beyond-volume-minimum", label=UNSTABLE_LABEL)
     k, d_c, n = _num(fit, "k"), _num(fit, "d_c"), _num(fit, "exponent")
     k2, d_c2 = _num(fit, "k_fixed_exponent"), _num(fit, "d_c_fixed_exponent")
     window = fit.get("window") if fit else None
@@ -372,15 +385,22 @@ def build_tip_stretch_figure(ds: xr.Dataset, fits: dict) -> Figure:
     """The tip-stretch figure as a :class:`~matplotlib.figure.Figure` (see :func:`tip_stretch_figure`)."""
     fit = _denull(fits or {}).get("tip_stretch") or {}
     ell = analysis.branch_length_scale(ds)
-    lam = np.asarray(ds["tip_stretch"].values, dtype=float)
-    ok = analysis.usable_steps(ds) & np.isfinite(lam)
+    lam_all = np.asarray(ds["tip_stretch"].values, dtype=float)
+    ok = analysis.usable_steps(ds) & np.isfinite(lam_all)
     d_ell = np.asarray(ds["d"].values, dtype=float)[ok] / ell
     k_ell = np.asarray(ds["kappa"].values, dtype=float)[ok] * ell
-    lam = lam[ok]
+    lam = lam_all[ok]
     lam_b = analysis.surface_biot_stretch(str(ds.attrs.get("geometry", "plane")))
     fig = _new_figure(TIP_STRETCH_FIGSIZE)
     ax_d, ax_k = fig.subplots(1, 2)
     _scatter_by_direction(ax_d, d_ell, lam, _deflating(d_ell))
+    past = _beyond_volume_minimum(ds) & np.isfinite(lam_all)
+    if np.any(past):
+        k_past = np.asarray(ds["kappa"].values, dtype=float)[past] * ell
+        ax_d.plot(np.asarray(ds["d"].values, dtype=float)[past] / ell, lam_all[past], "^", ms=3,
+                  mfc="none", color="0.5", label=UNSTABLE_LABEL)
+        ax_k.plot(lam_all[past], k_past ** -0.5, "^", ms=3, mfc="none", color="0.5",
+                  gid="beyond-volume-minimum", label=UNSTABLE_LABEL)
     ax_d.axhline(lam_b, ls="--", color="0.4", lw=1, label=f"Biot stretch {lam_b:.4f}")
     ax_d.set_xlabel(r"$d/\ell$")
     ax_d.set_ylabel(r"tip stretch $\lambda_\mathrm{tip}$")
