@@ -58,6 +58,8 @@ TIP_CONTROL_X = 1e-3
 #: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
 #: the start of the branch (at the turning points measured, 30 to several hundred times).
 TURNING_RATIO = 20.0
+#: Once a mode has gone unstable, the stability solve also looks near -TRACK_SHIFT kappa^2 (ell = 1).
+TRACK_SHIFT = 0.05
 #: Between the regular stability checks of a large mesh, one is made whenever kappa has grown by
 #: this factor since the last.
 SHARPENING_RATIO = 1.1
@@ -158,6 +160,8 @@ class Deflation:
         self._prev_load: float | None = None
         self._slope0: float | None = None  # -d(tip stretch)/dd at the start (turning points in d)
         self._kappa_checked = math.inf  # kappa at the last accepted step with a stability check
+        # (omega, kappa) of the last negative eigenvalue at an accepted step: that mode is followed
+        self._unstable_mode: tuple[float, float] | None = None
         self._check_every_step = False  # set once a loss of stability is being located
         self._before: StepRecord | None = None  # the accepted step before the last
 
@@ -183,7 +187,7 @@ class Deflation:
         due = self._check_every_step or tip.kappa > SHARPENING_RATIO * self._kappa_checked
         if step > 0 and self.stability_every and (step % self.stability_every == 0 or due):
             t = time.perf_counter()
-            report = self.stability()
+            report = self.stability(track_shift=self._tracking_shift(tip.kappa))
             self.timing["stability"] += time.perf_counter() - t
             min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
             self._eig_max = max(self._eig_max, min_eig)
@@ -196,6 +200,18 @@ class Deflation:
             min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
             wall_min_stretch=self.wall_min_stretch(), min_eigenvalue=min_eig, surface_x=x, surface_y=y,
         )
+
+    def _tracking_shift(self, kappa: float) -> float | None:
+        """Second shift of the stability solve once a mode has gone unstable (crease.stability).
+
+        A tip mode's eigenvalue grows like -mu kappa^2 (measured about -0.02 kappa^2, ell = 1): the shift
+        -TRACK_SHIFT kappa^2, or twice the last value scaled by kappa^2 if that is lower, keeps it in
+        the window of the second solve.
+        """
+        if self._unstable_mode is None or not math.isfinite(kappa):
+            return None
+        omega, kappa0 = self._unstable_mode
+        return min(-TRACK_SHIFT * kappa**2, 2.0 * omega * (kappa / kappa0) ** 2)
 
     def _min_det_f(self, mask: np.ndarray) -> float:
         vals = self._detf.vec.FV().NumPy()
@@ -372,7 +388,8 @@ class Deflation:
         return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
                 "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points,
                 "instabilities": self.instabilities, "s": getattr(self, "_s", 0.0),
-                "hist": getattr(self, "_hist", None)}
+                "hist": getattr(self, "_hist", None),
+                "unstable_mode": list(self._unstable_mode) if self._unstable_mode else None}
 
     def restore(self, state: dict) -> None:
         self.mode = state["mode"]
@@ -382,6 +399,7 @@ class Deflation:
         self.instabilities = list(state.get("instabilities", []))
         self._s = state.get("s", 0.0)
         self._hist = [tuple(h) for h in state["hist"]] if state.get("hist") else None
+        self._unstable_mode = tuple(state["unstable_mode"]) if state.get("unstable_mode") else None
         self.model.v_target.Set(state["v_target"])
         if self.mode in ("deflection", "tip", "arclength") and self.border is None:
             self._setup_border()
@@ -467,6 +485,13 @@ class Deflation:
                 # V passed a minimum along the branch: under volume control the furrow would jump here
                 self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
                                           "d_over_ell": prev.d, "kappa_ell": prev.kappa})
+                if not rec.min_eigenvalue < 0 and math.isfinite(rec.kappa):
+                    # the step jumped over the zero crossing of the mode (it is unstable under volume
+                    # control from here on): look for it where a tip mode's eigenvalue goes
+                    t = time.perf_counter()
+                    tracked = self.stability(track_shift=-TRACK_SHIFT * rec.kappa**2)
+                    self.timing["stability"] += time.perf_counter() - t
+                    rec.min_eigenvalue, self._mode_location = float(tracked.eigenvalues[0]), tracked.mode_location
             if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
                 rec = self._land_on_volume(rec, step) or rec
             # beyond the minimum of V the furrow is unstable under volume control (the experiment)
@@ -483,6 +508,8 @@ class Deflation:
             self._before = prev
             if math.isfinite(rec.min_eigenvalue) and math.isfinite(rec.kappa):
                 self._kappa_checked = rec.kappa
+                if rec.min_eigenvalue < 0:
+                    self._unstable_mode = (rec.min_eigenvalue, rec.kappa)
             prev = rec
             if report.iterations <= 4:
                 self.step_size = min(self.step_size * 1.5, max_step)

@@ -29,7 +29,12 @@ rules out an inertia (determinant-sign) count as a stability test: the physical 
 nearest zero, followed continuously along the path. A mode local to a sharp tip, whose eigenvalue
 scales as mu kappa^2 with the L2 mass, leaves that window within a step of crossing zero (seen past the
 volume minimum of a furrow, session 4), so a negative eigenvalue seen once marks the branch unstable
-from there on.
+from there on. It is followed with a second shift (``track_shift``, set by the continuation once a
+negative eigenvalue has been seen): measured past the minimum of V of the R/ell = 2 furrow
+(gamma/(mu ell) = 0.008, 19.6k DOFs, session 5), the tip mode's eigenvalue is -18.5, -80.6, -232,
+-465 mu/ell^2 at kappa*ell = 45, 62, 98, 154 (about -0.02 mu kappa^2), its largest displacement at
+X = 0.035 ... 0.009 ell from the tip, and no other negative eigenvalue lies in [-5500, 0] mu/ell^2 on
+either side of the minimum (the spurious mixed-element modes of the flat block are not there).
 """
 
 from __future__ import annotations
@@ -84,12 +89,22 @@ class StabilityAnalysis:
             for dof in vx.GetDofNrs(vtx):
                 self._vx_points[dof] = vtx.point
 
-    def __call__(self) -> StabilityReport:
+    def __call__(self, track_shift: float | None = None) -> StabilityReport:
+        """The eigenvalues nearest zero; with ``track_shift`` (< 0, mu/ell^2) also those nearest it.
+
+        The second shift-invert solve follows an unstable mode that has left the window about zero
+        (a sharp tip's, whose eigenvalue grows like -mu kappa^2): every eigenvalue in
+        (2 track_shift, 0) is nearer to ``track_shift`` than the positive ones are.
+        """
         m = self.model
         m.lagrangian.AssembleLinearization(m.state.vec)
         K = _scipy(m.lagrangian.mat)[self.free][:, self.free]
         # shift slightly below zero so that a singular (marginal) state is not the shift itself
         vals, vecs = sla.eigsh(K, k=self.k, M=self.mass, sigma=-1e-6, which="LM")
+        if track_shift is not None and track_shift < 0:
+            far, far_vecs = sla.eigsh(K, k=self.k, M=self.mass, sigma=track_shift, which="LM")
+            new = far < vals.min() - 1e-9 * max(1.0, abs(vals.min()))
+            vals, vecs = np.concatenate([vals, far[new]]), np.hstack([vecs, far_vecs[:, new]])
         order = np.argsort(vals)
         vals, vecs = vals[order], vecs[:, order]
         full = np.zeros(m.space.ndof)
