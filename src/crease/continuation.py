@@ -204,7 +204,7 @@ class Deflation:
     def _tracking_shift(self, kappa: float) -> float | None:
         """Second shift of the stability solve once a mode has gone unstable (crease.stability).
 
-        A tip mode's eigenvalue grows like -mu kappa^2 (measured about -0.02 kappa^2, ell = 1): the shift
+        A tip mode's eigenvalue falls like -mu kappa^2 (measured about -0.02 kappa^2, ell = 1): the shift
         -TRACK_SHIFT kappa^2, or twice the last value scaled by kappa^2 if that is lower, keeps it in
         the window of the second solve.
         """
@@ -491,7 +491,8 @@ class Deflation:
                     t = time.perf_counter()
                     tracked = self.stability(track_shift=-TRACK_SHIFT * rec.kappa**2)
                     self.timing["stability"] += time.perf_counter() - t
-                    rec.min_eigenvalue, self._mode_location = float(tracked.eigenvalues[0]), tracked.mode_location
+                    rec.min_eigenvalue = float(tracked.eigenvalues[0])
+                    self._mode_location = tracked.mode_location
             if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
                 rec = self._land_on_volume(rec, step) or rec
             # beyond the minimum of V the furrow is unstable under volume control (the experiment)
