@@ -577,7 +577,7 @@ def tip_stretch_fit(ds: xr.Dataset, *,
 
 
 def beyond_volume_minimum_fit(ds: xr.Dataset) -> dict[str, Any] | None:
-    """The branch beyond the minimum of V (``--follow-unstable``): how far it sharpens, and its collapse.
+    """The branch beyond the minimum of V (``--control tip``): how far it sharpens, and its collapse.
 
     These states are unstable under volume control, so the paper's fits leave them out
     (:func:`usable_steps`); here they are summarised apart. ``d`` turns back on them while ``kappa``
