@@ -37,7 +37,7 @@ def test_the_branch_beyond_the_volume_minimum_is_unstable(tmp_path):
     assert np.all(eig[past] < 0)
     assert np.all(np.diff(eig[past]) < 0) and np.all(np.diff(kappa[past]) > 0)
     ratio = -eig[past] / kappa[past] ** 2
-    assert np.all((ratio > 0.005) & (ratio < 0.1)), ratio
+    assert np.all((ratio > 0.015) & (ratio < 0.05)), ratio
     # the paper's fits leave those steps out; they are summarised apart
     beyond = s["fits"]["beyond_volume_minimum"]
     assert beyond["n_steps"] == int(past.sum())

@@ -161,6 +161,11 @@ def usable_steps(ds: xr.Dataset, *, include_unstable: bool = False) -> np.ndarra
     return ok
 
 
+def unstable_usable_steps(ds: xr.Dataset) -> np.ndarray:
+    """The steps beyond a minimum of V that would otherwise be usable (summarised apart, drawn apart)."""
+    return usable_steps(ds, include_unstable=True) & beyond_volume_minimum(ds)
+
+
 def sharp_end(kappa: np.ndarray, mask: np.ndarray, *, decades: float = KAPPA_DECADES,
               min_points: int = MIN_WINDOW_POINTS) -> np.ndarray:
     """Mask of the sharp end of a branch: ``kappa >= max(kappa) 10^-decades`` among ``mask``.
@@ -592,7 +597,7 @@ def beyond_volume_minimum_fit(ds: xr.Dataset) -> dict[str, Any] | None:
         ``volume_fraction_min`` and ``volume_fraction_final``, ``similarity`` (as
         :func:`similarity_fit`); None with fewer than ``MIN_FIT_POINTS`` usable such steps.
     """
-    sel = usable_steps(ds, include_unstable=True) & beyond_volume_minimum(ds)
+    sel = unstable_usable_steps(ds)
     idx = np.flatnonzero(sel)
     if idx.size < MIN_FIT_POINTS:
         return None

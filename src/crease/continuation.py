@@ -186,10 +186,7 @@ class Deflation:
         # only within a step of crossing it (crease.stability)
         due = self._check_every_step or tip.kappa > SHARPENING_RATIO * self._kappa_checked
         if step > 0 and self.stability_every and (step % self.stability_every == 0 or due):
-            t = time.perf_counter()
-            report = self.stability(track_shift=self._tracking_shift(tip.kappa))
-            self.timing["stability"] += time.perf_counter() - t
-            min_eig, self._mode_location = float(report.eigenvalues[0]), report.mode_location
+            min_eig = self._lowest_eigenvalue(tip.kappa)
             self._eig_max = max(self._eig_max, min_eig)
         return StepRecord(
             step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
@@ -204,14 +201,26 @@ class Deflation:
     def _tracking_shift(self, kappa: float) -> float | None:
         """Second shift of the stability solve once a mode has gone unstable (crease.stability).
 
-        A tip mode's eigenvalue falls like -mu kappa^2 (measured about -0.02 kappa^2, ell = 1): the shift
-        -TRACK_SHIFT kappa^2, or twice the last value scaled by kappa^2 if that is lower, keeps it in
-        the window of the second solve.
+        Unstable means a negative eigenvalue seen at an accepted step, or a minimum of V passed (the
+        step may have jumped over the zero crossing). A tip mode's eigenvalue falls like -mu kappa^2
+        (measured about -0.02 kappa^2, ell = 1): the shift -TRACK_SHIFT kappa^2, or twice the last value
+        scaled by kappa^2 if that is lower, keeps it in the window of the second solve.
         """
-        if self._unstable_mode is None or not math.isfinite(kappa):
+        if not math.isfinite(kappa) or (self._unstable_mode is None and not self.limit_points):
             return None
-        omega, kappa0 = self._unstable_mode
-        return min(-TRACK_SHIFT * kappa**2, 2.0 * omega * (kappa / kappa0) ** 2)
+        shift = -TRACK_SHIFT * kappa**2
+        if self._unstable_mode is not None:
+            omega, kappa0 = self._unstable_mode
+            shift = min(shift, 2.0 * omega * (kappa / kappa0) ** 2)
+        return shift
+
+    def _lowest_eigenvalue(self, kappa: float) -> float:
+        """The lowest constrained eigenvalue of the current state (and where its mode is largest)."""
+        t = time.perf_counter()
+        report = self.stability(track_shift=self._tracking_shift(kappa))
+        self.timing["stability"] += time.perf_counter() - t
+        self._mode_location = report.mode_location
+        return float(report.eigenvalues[0])
 
     def _min_det_f(self, mask: np.ndarray) -> float:
         vals = self._detf.vec.FV().NumPy()
@@ -485,14 +494,10 @@ class Deflation:
                 # V passed a minimum along the branch: under volume control the furrow would jump here
                 self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
                                           "d_over_ell": prev.d, "kappa_ell": prev.kappa})
-                if not rec.min_eigenvalue < 0 and math.isfinite(rec.kappa):
-                    # the step jumped over the zero crossing of the mode (it is unstable under volume
-                    # control from here on): look for it where a tip mode's eigenvalue goes
-                    t = time.perf_counter()
-                    tracked = self.stability(track_shift=-TRACK_SHIFT * rec.kappa**2)
-                    self.timing["stability"] += time.perf_counter() - t
-                    rec.min_eigenvalue = float(tracked.eigenvalues[0])
-                    self._mode_location = tracked.mode_location
+                if not rec.min_eigenvalue < 0:
+                    # the step jumped over the zero crossing of the mode, which is unstable under
+                    # volume control from here on: look again, where a tip mode's eigenvalue goes
+                    rec.min_eigenvalue = self._lowest_eigenvalue(rec.kappa)
             if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
                 rec = self._land_on_volume(rec, step) or rec
             # beyond the minimum of V the furrow is unstable under volume control (the experiment)

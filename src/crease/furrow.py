@@ -66,7 +66,7 @@ def records_to_dataset(records: list, cfg: FurrowConfig) -> xr.Dataset:
                            "lowest eigenvalue of the constrained Hessian (NaN: not computed at this step)"),
         "kappa_resolved": (col("kappa_resolved"), "1", "1 if the tip fit window holds enough mesh nodes"),
         "past_volume_minimum": (col("past_volume_minimum"), "1", "1 beyond the first minimum of V along the "
-                                "branch (unstable under volume control, whatever min_eigenvalue says)"),
+                                "branch (unstable under volume control; min_eigenvalue follows that mode)"),
         "fold_length": (np.zeros(len(records)), "m", "fold length L (0: furrow, no self-contact)"),
         "converged": (np.ones(len(records)), "1", "1 for a converged equilibrium"),
         "step_wall_s": (col("wall_s"), "s", "wall time of the step"),

@@ -35,8 +35,6 @@ class NeoHookean:
 
     mu: float = 1.0
 
-    name = "neo-hookean"
-
     def energy_density(self, i1, j=None):
         """W = (mu/2)(I1 - 3); ``j`` is accepted for a common interface and unused."""
         return 0.5 * self.mu * (i1 - 3.0)
@@ -57,8 +55,6 @@ class Gent:
 
     mu: float = 1.0
     jm: float = 20.0  # J_m, the locking value of I1 - 3
-
-    name = "gent"
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.jm) and self.jm > 0):

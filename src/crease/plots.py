@@ -109,11 +109,6 @@ def _scatter_by_direction(ax, x: np.ndarray, y: np.ndarray, deflating: np.ndarra
 UNSTABLE_LABEL = "beyond the minimum of V"
 
 
-def _beyond_volume_minimum(ds: xr.Dataset) -> np.ndarray:
-    """The usable steps beyond the minimum of V (unstable under volume control; not fitted)."""
-    return analysis.usable_steps(ds, include_unstable=True) & analysis.beyond_volume_minimum(ds)
-
-
 def _save(fig: Figure, path: Path) -> Path:
     """Write ``fig`` as PNG at ``DPI`` through a temporary file in the same directory."""
     path = Path(path)
@@ -158,7 +153,7 @@ def _draw_curvature(ax, ds: xr.Dataset, fit: dict) -> None:
     k_ell = np.asarray(ds["kappa"].values, dtype=float)[usable] * ell
     defl = _deflating(d_ell)
     _scatter_by_direction(ax, d_ell, 1.0 / k_ell, defl)
-    past = _beyond_volume_minimum(ds)
+    past = analysis.unstable_usable_steps(ds)
     if np.any(past):
         ax.plot(np.asarray(ds["d"].values, dtype=float)[past] / ell,
                 1.0 / (np.asarray(ds["kappa"].values, dtype=float)[past] * ell), "^", ms=3, mfc="none",
@@ -394,7 +389,7 @@ def build_tip_stretch_figure(ds: xr.Dataset, fits: dict) -> Figure:
     fig = _new_figure(TIP_STRETCH_FIGSIZE)
     ax_d, ax_k = fig.subplots(1, 2)
     _scatter_by_direction(ax_d, d_ell, lam, _deflating(d_ell))
-    past = _beyond_volume_minimum(ds) & np.isfinite(lam_all)
+    past = analysis.unstable_usable_steps(ds) & np.isfinite(lam_all)
     if np.any(past):
         k_past = np.asarray(ds["kappa"].values, dtype=float)[past] * ell
         ax_d.plot(np.asarray(ds["d"].values, dtype=float)[past] / ell, lam_all[past], "^", ms=3,

@@ -16,7 +16,8 @@ Limitation (measured, session 2): shift-invert about zero returns the eigenvalue
 compressed block at lambda = 0.545 these are 0.76, 3.11, 7.01, 12.5 mu/H^2 while mesh-scale modes at
 -549, -258, -199 exist, so a state reached by a jump can be called stable when it is not. Along a
 continuation path an eigenvalue that crosses zero is caught as it passes near zero. A second solve with
-a far negative shift (tried) returned negative values on stable furrow states; it is not used.
+a far negative shift at every state (tried) returned negative values on stable furrow states; it is not
+made (a shift near -0.05 kappa^2 is, once a mode has gone unstable: below).
 
 Those far negative values are genuine eigenvalues of the *discrete* constrained Hessian, and they are
 mesh-scale (measured, session 4): the flat block at lambda = 0.70, stable in the continuum and with
@@ -30,7 +31,7 @@ nearest zero, followed continuously along the path. A mode local to a sharp tip,
 scales as mu kappa^2 with the L2 mass, leaves that window within a step of crossing zero (seen past the
 volume minimum of a furrow, session 4), so a negative eigenvalue seen once marks the branch unstable
 from there on. It is followed with a second shift (``track_shift``, set by the continuation once a
-negative eigenvalue has been seen): measured past the minimum of V of the R/ell = 2 furrow
+negative eigenvalue has been seen or a minimum of V passed): measured past the minimum of V of the R/ell = 2 furrow
 (gamma/(mu ell) = 0.008, 19.6k DOFs, session 5), the tip mode's eigenvalue is -18.5, -80.6, -232,
 -465 mu/ell^2 at kappa*ell = 45, 62, 98, 154 (about -0.02 mu kappa^2), its largest displacement at
 X = 0.035 ... 0.009 ell from the tip, and no other negative eigenvalue lies in [-5500, 0] mu/ell^2 on
@@ -93,7 +94,7 @@ class StabilityAnalysis:
         """The eigenvalues nearest zero; with ``track_shift`` (< 0, mu/ell^2) also those nearest it.
 
         The second shift-invert solve follows an unstable mode that has left the window about zero
-        (a sharp tip's, whose eigenvalue grows like -mu kappa^2): every eigenvalue in
+        (a sharp tip's, whose eigenvalue falls like -mu kappa^2): every eigenvalue in
         (2 track_shift, 0) is nearer to ``track_shift`` than the positive ones are.
         """
         m = self.model
