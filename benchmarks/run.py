@@ -1,7 +1,8 @@
 """``make bench``: run every benchmark and write benchmarks/results.json (atomically).
 
-Each ``benchmarks/bench_*.py`` module has a ``run() -> dict``; a benchmark that fails records its error
-instead of stopping the others.
+Each ``benchmarks/bench_*.py`` module has a ``run() -> dict``; a benchmark that fails (raises, or reports
+``passed: False``) records its error without stopping the others, and the command then exits non-zero
+naming the failures.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import platform
+import sys
 import time
 import traceback
 from pathlib import Path
@@ -42,6 +44,23 @@ def main() -> None:
         write_json_atomic(args.out, results)
     write_json_atomic(args.out, results)
     print(f"wrote {args.out}")
+    failed = sorted(failures(results["benchmarks"]))
+    if failed:
+        print(f"error: benchmark(s) failed: {', '.join(failed)} (see {args.out})", file=sys.stderr)
+        sys.exit(1)
+
+
+def failures(benchmarks: dict, prefix: str = "") -> list[str]:
+    """Names of the entries (nested one level) that hold an ``error`` or ``passed: False``."""
+    out = []
+    for name, res in benchmarks.items():
+        if not isinstance(res, dict):
+            continue
+        if "error" in res or res.get("passed") is False:
+            out.append(prefix + name)
+        elif "passed" not in res:
+            out += failures(res, prefix=f"{prefix}{name}.")
+    return out
 
 
 if __name__ == "__main__":

@@ -18,7 +18,9 @@ def _ngsolve_threads():
         import ngsolve as ngs
     except ImportError:  # pragma: no cover
         return
-    ngs.SetNumThreads(2)
+    from crease.fe.parallel import set_threads
+
+    set_threads(2)
 
 
 @pytest.fixture

@@ -45,7 +45,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from crease.errors import ConvergenceError
-from crease.solver import NewtonOptions, NewtonReport, NewtonSolver
+from crease.fe.newton import Newton, NewtonOptions, NewtonReport
 
 log = logging.getLogger(__name__)
 
@@ -329,70 +329,7 @@ class ContactReport:
     metrics: list[ContactMetrics] = field(default_factory=list)
 
 
-class ConstrainedNewton(NewtonSolver):
-    """``NewtonSolver`` whose set of free DOFs can change (contact DOFs come and go), with a consistent
-    predictor for jumps of the fixed values.
-
-    Writing new Dirichlet values into a converged state and iterating from there distorts the first
-    layer of elements (in the pressed-block test the whole contact face jumps by 0.2 at once and Newton's
-    line search fails). ``solve_fixed_to`` instead takes the tangent at the converged state and predicts
-    the free DOFs' response to the jump, ``du_f = -K_ff^-1 (R_f + K_fd du_d)``, then iterates; if that
-    fails it halves the jump (down to ``max_bisections`` times).
-    """
-
-    def set_fixed(self, fixed: np.ndarray) -> None:
-        """Free DOFs = the space's free DOFs minus ``fixed`` (global indices)."""
-        base = self.state.space.FreeDofs()
-        bits = ngs.BitArray(base)
-        for i in np.asarray(fixed, dtype=int):
-            bits.Clear(int(i))
-        self._free_bits = bits
-        self._free = np.array(list(bits), dtype=bool)
-
-    def predict(self, delta: np.ndarray) -> None:
-        """Apply the increment ``delta`` (nonzero on fixed DOFs only) with the linearised response."""
-        vec = self.state.vec
-        self.form.AssembleLinearization(vec)
-        d = vec.CreateVector()
-        d.FV().NumPy()[:] = delta
-        rhs = vec.CreateVector()
-        self.form.Apply(vec, rhs)
-        rhs.data += self.form.mat * d
-        inv = self.form.mat.Inverse(self._free_bits, inverse="umfpack")
-        du = vec.CreateVector()
-        du.data = inv * rhs
-        arr = du.FV().NumPy()
-        arr[~self._free] = 0.0
-        vec.FV().NumPy()[:] += delta - arr
-
-    def solve_fixed_to(self, target: np.ndarray, fixed: np.ndarray, *, step: int | None = None,
-                       max_bisections: int = 8) -> NewtonReport:
-        """Move the DOFs ``fixed`` to the values ``target`` (same length) and solve for the others."""
-        vec = self.state.vec.FV().NumPy()
-        saved = vec.copy()
-        start = vec[fixed].copy()
-        done, frac, total = 0.0, 1.0, 0
-        last_good = saved.copy()
-        while done < 1.0:
-            to = min(1.0, done + frac)
-            delta = np.zeros_like(vec)
-            delta[fixed] = start + to * (target - start) - vec[fixed]
-            try:
-                if np.any(delta != 0.0):
-                    self.predict(delta)
-                rep = self.solve(step=step)
-                total += rep.iterations
-                done = to
-                last_good = vec.copy()
-                frac = min(2 * frac, 1.0 - done) if done < 1.0 else frac
-            except ConvergenceError:
-                vec[:] = last_good
-                frac *= 0.5
-                if frac < 0.5**max_bisections:
-                    vec[:] = saved
-                    raise
-        rep.iterations = total
-        return rep
+ConstrainedNewton = Newton
 
 
 class ActiveSetSolver:

@@ -32,21 +32,35 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import ngsolve as ngs
 
-from crease.contact import ConstrainedNewton, ContactMetrics, ContactSurface
+from crease.contact import ContactMetrics, ContactSurface
+from crease.fe.newton import Border, Newton, NewtonOptions
 from crease.errors import ConvergenceError
 from crease.fold import edge_intensity_functional
 from crease.geometry.block import BlockDomain, block_mesh
 from crease.materials import NeoHookean
 from crease.model import bulk_lagrangian_density
-from crease.solver import NewtonOptions
 
 log = logging.getLogger(__name__)
+
+
+class _Stretch:
+    """The compression lambda of a model as the scalar unknown of a bordered solve (the wall DOFs move
+    with it along the border's ``fixed_direction``)."""
+
+    def __init__(self, model: "CreaseModel"):
+        self.model = model
+
+    def Get(self) -> float:  # noqa: N802 - the Parameter protocol of crease.fe.newton
+        return self.model.stretch
+
+    def Set(self, value: float) -> None:  # noqa: N802
+        self.model.stretch = float(value)
 
 
 def homogeneous_energy(stretch: float, area: float, mu: float = 1.0) -> float:
@@ -116,8 +130,9 @@ class CreaseModel:
         self.wall_dofs = np.array(sorted(self.vx.GetDofNrs(ngs.NodeId(ngs.VERTEX, v))[0] for v in wall), dtype=int)
         self.wall_bubbles = np.array(sorted(wall_all - set(self.wall_dofs.tolist())), dtype=int)
         self.options = options or NewtonOptions(atol=1e-12, rtol=1e-11, max_iterations=40, inverse="umfpack")
-        self.newton = ConstrainedNewton(self.lagrangian, self.state, self.options)
+        self.newton = Newton(self.lagrangian, self.state, self.options)
         self.stretch = 1.0
+        self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
         self._res = self.state.vec.CreateVector()
 
     # --- state -----------------------------------------------------------------------------------
@@ -242,78 +257,31 @@ class CreaseModel:
         self.stretch = float(stretch)
         return rep
 
-    def solve_fold(self, *, intensity_target: float = 0.0, max_iterations: int = 40) -> dict:
+    def solve_fold(self, *, intensity_target: float = 0.0) -> dict:
         """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and the edge intensity at C
         ``K = intensity_target`` (``crease.fold.edge_intensity``), the compression ``lambda`` the extra
-        unknown. Returns a report dict; raises ConvergenceError."""
+        unknown (it moves the wall DOFs). Returns a report dict; raises ConvergenceError."""
         fx = self._fold_fixed()
         target = self.vec.copy()
         self.contact.impose(target)
         self.vec[fx] = target[fx]
-        nw = self.newton
-        nw.set_fixed(fx)
-        free = nw._free
+        self.newton.set_fixed(fx)
         a = edge_intensity_functional(self)  # K = a . R (a local to u_x = global)
         a_full = np.zeros(self.ndof)
         a_full[: a.size] = a
         ew = np.zeros(self.ndof)
         ew[self.wall_dofs] = self.domain.half_width
-        vec = self.state.vec
-        K = self.lagrangian
-        tmp, out = vec.CreateVector(), vec.CreateVector()
-        scale = self.domain.fold_reference_length
-
-        def merit():
-            r = self.residual()
-            g = float(a_full @ r) - intensity_target
-            rf = r.copy()
-            rf[~free] = 0.0
-            return math.hypot(float(np.linalg.norm(rf)), g * scale), rf, g
-
-        m, rf, g = merit()
-        m0 = m
-        tol = max(self.options.atol, self.options.rtol * m0)
-        its = 0
+        border = Border(parameter=_Stretch(self), target=intensity_target, residual_functional=a_full,
+                        fixed_direction=ew, weight=self.domain.fold_reference_length)
         t0 = time.perf_counter()
-        while m > tol:
-            its += 1
-            if its > max_iterations:
-                raise ConvergenceError(f"fold solve: no convergence in {max_iterations} iterations (merit {m:.3e})",
-                                       reason="fold solve")
-            K.AssembleLinearization(vec)
-            inv = K.mat.Inverse(nw._free_bits, inverse=self.options.inverse)
-
-            def apply(op, v):
-                tmp.FV().NumPy()[:] = v
-                out.data = op * tmp
-                return out.FV().NumPy().copy()
-
-            A = apply(inv, rf)
-            kew_f = apply(K.mat, ew)
-            kew_f[~free] = 0.0
-            B = apply(inv, kew_f)
-            ka = apply(K.mat, a_full)
-            denom = float(ka @ (ew - B))
-            dlam = -(g - float(ka @ A)) / denom
-            du = -A - B * dlam + ew * dlam
-            base = self.vec.copy()
-            lam0 = self.stretch
-            alpha = 1.0
-            while True:
-                self.vec[:] = base + alpha * du
-                self.stretch = lam0 + alpha * dlam
-                m_new, rf_new, g_new = merit()
-                if math.isfinite(m_new) and m_new < (1 - 1e-4 * alpha) * m:
-                    break
-                alpha *= 0.5
-                if alpha < self.options.min_damping:
-                    self.vec[:] = base
-                    self.stretch = lam0
-                    raise ConvergenceError(f"fold solve: line search failed at iteration {its} (merit {m:.3e})",
-                                           reason="fold solve")
-            m, rf, g = m_new, rf_new, g_new
-            log.debug("fold newton %d: merit %.3e, lambda %.10f, alpha %g", its, m, self.stretch, alpha)
-        return {"iterations": its, "merit": m, "stretch": self.stretch, "wall_s": time.perf_counter() - t0}
+        try:
+            rep = self.newton.solve(border=border)
+        except ConvergenceError as exc:
+            raise ConvergenceError(f"fold solve: {exc}", reason="fold solve") from None
+        self.last_solve = {"iterations": rep.iterations, "merit": rep.residual, "stretch": self.stretch,
+                           "converged_by": rep.converged_by, "history": rep.history,
+                           "wall_s": time.perf_counter() - t0}
+        return self.last_solve
 
     def solve_equilibrium(self, *, first_step: float = 0.01, fine_below: float = 0.66,
                           fine_step: float = 0.0025, approach: float = 0.2) -> dict:
@@ -363,13 +331,46 @@ class CreaseModel:
         from the old lambda the bordered solve must change lambda by ~1e-3 at once, and its line search
         stalls too (0.0429 -> 0.0407 H). Near the predicted lambda, K is small and the bordered solve
         converges in 4 iterations."""
-        new = CreaseModel(domain or self.domain, mesh_options or self.mesh_options, self.material,
-                          self.options)
-        transfer_state(self, new, scale, stretch=stretch_guess)
-        # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever the
-        # guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
-        new.solve_fold(intensity_target=0.0)
-        return new
+        domain = domain or self.domain
+        mesh_options = mesh_options or self.mesh_options
+        failures = []
+        for variant in mesh_variants(mesh_options):
+            new = CreaseModel(domain, variant, self.material, self.options)
+            transfer_state(self, new, scale, stretch=stretch_guess)
+            # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever
+            # the guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
+            try:
+                new.solve_fold(intensity_target=0.0)
+                if failures:
+                    log.info("the crease of X_C = %.6g H converged on mesh variant layer_width = %.4g X_C "
+                             "(%s)", domain.fold_reference_length, variant.layer_width, "; ".join(failures))
+                return new
+            except ConvergenceError as exc:
+                failures.append(f"layer_width {variant.layer_width:.4g}: {exc}")
+        raise ConvergenceError(f"the crease of X_C = {domain.fold_reference_length:.6g} H did not converge on "
+                               f"{len(failures)} meshes ({failures[0]})", reason="fold solve")
+
+
+def mesh_variants(options: MeshOptions, count: int = 3):
+    """``options`` and ``count - 1`` neighbouring meshes (the end of the uniform surface layer moved by
+    1 %, 2 %, ...): the same discretisation of the same crease on another netgen mesh.
+
+    Why: on some meshes the P2/P1 tangent of the compressed surface has a near-singular spurious
+    pressure mode (measured at X_C = 0.0112 H: a checkerboard of the pressure along the surface at the
+    end of the uniform layer, scaled condition number 2.6e11 against 1e9-1e10 on the neighbouring
+    meshes); Newton then stalls at a merit of 1e-8 whatever the direct solver, while the next mesh
+    converges to 1e-14 (docs/crease.md)."""
+    yield options
+    for k in range(1, count):
+        yield replace(options, layer_width=options.layer_width * (1.0 + 0.01 * k))
+
+
+def quantized_length(x: float, digits: int = 6) -> float:
+    """``x`` rounded to ``digits`` significant digits: a reference fold length that is the same on
+    every machine. Netgen's mesh changes with the last bit of its input (X_C = 0.0343951297207891 H:
+    2274 vertices; 0.03439512972078908 H: 2310), so an X_C computed from a solved state must not carry
+    that state's round-off into the mesh."""
+    return float(f"{x:.{digits - 1}e}")
 
 
 # --- carrying a state to another mesh / fold length -------------------------------------------------
@@ -577,6 +578,7 @@ def stretch_predictor(stretch: float, scale: float) -> float:
 
 
 def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
+    xc = quantized_length(xc)
     s = xc / model.domain.fold_reference_length
     try:
         return model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,

@@ -46,7 +46,8 @@ def crease_state(model: CreaseModel) -> dict:
         "energy": model.energy(), "energy_difference": model.energy_difference(),
         "y_T": ob.y_T, "y_C": ob.y_C, "edge_intensity": edge_intensity(model),
         "max_penetration": metrics.max_penetration, "max_tension": metrics.max_tension,
-        "complementarity": metrics.complementarity, "dofs": model.ndof,
+        "complementarity": metrics.complementarity, "active_vertices": metrics.active_vertices,
+        "dofs": model.ndof,
         "profile_x": ob.profile_x[o], "profile_y": ob.profile_y[o],
         "traction_distance": ob.traction_distance[t], "traction": ob.traction[t],
     }
@@ -90,6 +91,7 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
         x1 = x0 + 0.5 * math.log(min(max(gap, 0.25), 4.0))
     for _ in range(max_iter):
         model = rescaled_crease(model, math.exp(x1))
+        x1 = math.log(model.domain.fold_reference_length)  # as meshed (quantized_length)
         f1 = value(model) - target
         log.info("secant: X_C = %.6g, residual %.3e", math.exp(x1), f1)
         if abs(f1) <= tol:
@@ -155,7 +157,8 @@ def _stretch(model: CreaseModel) -> float:
 def _dataset(records: list[dict]) -> xr.Dataset:
     units = {"stretch": "1", "fold_length": "H", "fold_reference_length": "H", "energy": "mu H^2",
              "energy_difference": "mu H^2", "y_T": "H", "y_C": "H", "edge_intensity": "mu H^1/2",
-             "max_penetration": "H", "max_tension": "mu", "complementarity": "1", "dofs": "1"}
+             "max_penetration": "H", "max_tension": "mu", "complementarity": "1", "active_vertices": "1",
+             "dofs": "1"}
     arrays = {"profile_x": ("profile", "H"), "profile_y": ("profile", "H"),
               "traction_distance": ("contact", "H"), "traction": ("contact", "mu")}
     data = {k: ("step", np.array([r[k] for r in records], dtype=float), {"units": u}) for k, u in units.items()}
@@ -195,11 +198,12 @@ def _save_fields(model: CreaseModel, fields) -> None:
 
 def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
     """Solve the crease(s) of ``config`` and write the run directory ``out``; returns the summary."""
-    import ngsolve as ngs
+    from crease.fe.parallel import check_threads, set_threads
 
     config.validate()
+    check_threads(threads)
     rd = io.RunDirectory.prepare(out)
-    ngs.SetNumThreads(threads)
+    set_threads(threads)
     io.write_toml_atomic(rd.config, config.to_dict())
     t0 = time.perf_counter()
     # the branch is followed on the coarse mesh at C; each reported state is refined from there
@@ -251,10 +255,13 @@ def run_fold_job(config: CreaseConfig, out, *, threads: int = 2) -> dict:
         "fits": fits,
         "contact": {"max_penetration": float(ds.max_penetration.max()),
                     "max_tension": float(ds.max_tension.max()),
-                    "complementarity": float(ds.complementarity.max())},
-        "mesh": {"dofs": int(last.dofs), "tip_size": config.tip_size, "cusp_size": config.cusp_size},
+                    "complementarity": float(ds.complementarity.max()),
+                    "active_vertices": int(last.active_vertices)},
+        "mesh": {"dofs": int(last.dofs), "tip_size": config.tip_size, "cusp_size": config.cusp_size,
+                 "layer_width": model.mesh_options.layer_width},
         "units": {"length": "H", "stress": "mu", "energy": "mu H^2"},
         "timing": {"wall_s": time.perf_counter() - t0},
+        "last_solve": model.last_solve,
         "versions": io.versions(),
     }
     io.write_json_atomic(rd.summary, summary)  # last: its presence marks a finished run

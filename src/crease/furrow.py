@@ -131,17 +131,17 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
                progress: bool = True, threads: int = 2, snapshots: int = 5,
                on_step: Callable | None = None) -> FurrowResult:
     """Run (or resume) a furrow simulation and write its run directory; returns the saved result."""
-    import ngsolve as ngs
-
     from crease.continuation import Deflation
+    from crease.fe.parallel import check_threads, set_threads
     from crease.geometry.inclusion import inclusion_mesh
     from crease.model import InclusionModel
 
     cfg = config or FurrowConfig.from_preset("fig2")
     cfg.validate()
+    check_threads(threads)
     rd = io.RunDirectory.prepare(out)
     t_start = time.perf_counter()
-    ngs.SetNumThreads(threads)
+    set_threads(threads)
     io.write_toml_atomic(rd.config, cfg.to_dict())
 
     t = time.perf_counter()

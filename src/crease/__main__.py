@@ -1,0 +1,5 @@
+"""``python -m crease``: the same as the ``crease`` command."""
+
+from crease.cli import app
+
+app()

@@ -1,0 +1,1 @@
+"""The finite-element core shared by every scenario: Newton with borders, (more to come)."""
