@@ -2,7 +2,7 @@
 
 ``run()`` renders the sequence (16-bit TIFF stack in a temporary folder; not timed), then times
 ``crease.experiment.sequence.analyse_shadowgraph`` on it: reading, edge, tip fit, d and kappa of every
-frame, ``branch.nc``, the fits of ``crease.analysis`` and ``summary.json`` (figures off). Also returns
+frame, ``branch.nc``, the fits of ``crease.analysis.furrow`` and ``summary.json`` (figures off). Also returns
 the worst kappa error against the ground truth, so that a fast but wrong analysis does not pass.
 Run directly: ``python benchmarks/bench_experiment.py [frames] [size] [workers]``.
 """

@@ -1,6 +1,6 @@
 """Benchmark: the default ``crease fold`` run (target: 4 decades of the cusp in < 2 min on 2 cores).
 
-``run()`` times ``crease.crease_block.run_fold`` with the default configuration (L = H/320, the
+``run()`` times ``crease.scenarios.block.job.run_fold`` with the default configuration (L = H/320, the
 paper's Fig. 4) and reports the DOFs, the decades over which the cusp and the traction power laws hold,
 and their exponents. A failed solve is reported as ``passed: False`` with the error.
 """
@@ -13,7 +13,8 @@ from pathlib import Path
 
 
 def run() -> dict:
-    from crease.crease_block import CreaseConfig, run_fold
+    from crease.scenarios.block.config import CreaseConfig
+    from crease.scenarios.block.job import run_fold
     from crease.errors import ConvergenceError
 
     cfg = CreaseConfig()

@@ -20,8 +20,8 @@ CASES = {
 
 
 def run_case(name: str) -> dict:
-    from crease.config import FurrowConfig
-    from crease.furrow import run_furrow
+    from crease.scenarios.furrow.config import FurrowConfig
+    from crease.scenarios.furrow.job import run_furrow
 
     kw = dict(CASES[name])
     cfg = FurrowConfig.from_preset(kw.pop("preset"), **kw)

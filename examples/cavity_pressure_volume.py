@@ -1,7 +1,7 @@
 """Deflate a small, deep cavity and compare its pressure with the exact infinite-medium law.
 
 Plane strain:  P/mu = ln(a/A) + (1 - (A/a)^2)/2,   spherical:  P/mu = 5/2 - 2 A/a - (A/a)^4/2,
-with a/A = (V/V0)^(1/2) or (V/V0)^(1/3) (crease.exact.cavity_pressure).
+with a/A = (V/V0)^(1/2) or (V/V0)^(1/3) (crease.scenarios.furrow.exact.cavity_pressure).
 Set CREASE_EXAMPLE_COARSE=1 for a quick run.
 """
 
@@ -9,10 +9,10 @@ import os
 
 import numpy as np
 
-from crease.continuation import Deflation
-from crease.exact import cavity_pressure
+from crease.scenarios.furrow.deflation import Deflation
+from crease.scenarios.furrow.exact import cavity_pressure
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
-from crease.model import InclusionModel
+from crease.scenarios.furrow.model import InclusionModel
 
 coarse = os.environ.get("CREASE_EXAMPLE_COARSE") == "1"
 # R = ell/20, one ell above the bottom: the walls are 20 radii away

@@ -9,7 +9,8 @@ run (C and T left at the coarse grading, so the cusp is resolved over about two 
 import os
 import sys
 
-from crease.crease_block import CreaseConfig, run_fold
+from crease.scenarios.block.config import CreaseConfig
+from crease.scenarios.block.job import run_fold
 from crease.io import read_run
 
 coarse = os.environ.get("CREASE_EXAMPLE_COARSE") == "1"

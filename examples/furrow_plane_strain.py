@@ -9,7 +9,7 @@ import os
 import sys
 
 from crease import run_furrow
-from crease.config import FurrowConfig
+from crease.scenarios.furrow.config import FurrowConfig
 from crease.io import read_run
 
 coarse = os.environ.get("CREASE_EXAMPLE_COARSE") == "1"

@@ -10,7 +10,7 @@ __all__ = ["ConfigError", "ConvergenceError", "CreaseError", "__version__", "run
 def __getattr__(name: str):
     # The solver imports NGSolve (slow); load it only when asked for.
     if name == "run_furrow":
-        from crease.furrow import run_furrow
+        from crease.scenarios.furrow.job import run_furrow
 
         return run_furrow
     raise AttributeError(name)

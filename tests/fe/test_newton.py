@@ -8,7 +8,7 @@ equilibrium that Newton reports must be it.
 import numpy as np
 import pytest
 
-from crease.crease_block import BlockDomain, CreaseModel, MeshOptions, _Stretch
+from crease.scenarios.block.model import BlockDomain, CreaseModel, MeshOptions, _Stretch
 from crease.errors import ConvergenceError
 from crease.fe.newton import Border, Newton, NewtonOptions
 

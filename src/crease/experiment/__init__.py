@@ -6,7 +6,7 @@
 - :mod:`crease.experiment.particles`: particle location and linking (trackpy), displacement field, fold
   length ``L``.
 - :mod:`crease.experiment.sequence`: an analysed sequence -> a run directory (``branch.nc``,
-  ``summary.json`` with the fits of :mod:`crease.analysis`, figures), and overlays of several runs.
+  ``summary.json`` with the fits of :mod:`crease.analysis.furrow`, figures), and overlays of several runs.
 - :mod:`crease.experiment.synthetic`: synthetic shadowgraphs and particle images with ground truth.
 
 Command line: ``crease analyze shadowgraph|particles`` and ``crease synth shadowgraph|particles``.

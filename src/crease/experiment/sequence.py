@@ -3,7 +3,7 @@
 ``branch.nc`` has one step per frame (``frame``, ``file`` say which), with ``d`` [m], ``kappa`` [1/m],
 ``fold_length`` [m] and the profile ``surface_x``, ``surface_y`` [m] (see docs/run-directory.md), NaN
 for a rejected frame (``rejected`` = 1, ``reason`` says why). The fits in ``summary.json`` are those of
-:func:`crease.analysis.analyse_branch`, the figures those of :func:`crease.plots.make_figures`: an
+:func:`crease.analysis.furrow.analyse_branch`, the figures those of :func:`crease.plots.furrow.make_figures`: an
 experiment is fitted and plotted exactly as a simulation, and :func:`overlay_figure` draws several runs
 (experiment and simulation) together.
 
@@ -71,7 +71,7 @@ def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: st
 
 
 def _fits(ds: xr.Dataset) -> dict:
-    from crease.analysis import analyse_branch
+    from crease.analysis.furrow import analyse_branch
 
     try:
         return analyse_branch(ds)
@@ -82,7 +82,7 @@ def _fits(ds: xr.Dataset) -> dict:
 
 def _figures(run: RunDirectory) -> list[str]:
     try:
-        from crease.plots import make_figures
+        from crease.plots.furrow import make_figures
 
         return [str(p.relative_to(run.path)) for p in make_figures(run.path)]
     except Exception as exc:  # figures are remade from the files; never fail the run for them
@@ -460,7 +460,7 @@ def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[st
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from crease import analysis
+    from crease.analysis import furrow as analysis
     from crease.io import _atomic_write
     from crease.theory.similarity import rescale_profile, similarity_function
 

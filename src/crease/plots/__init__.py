@@ -1,0 +1,1 @@
+"""Figures from saved runs, one module per scenario; they read run directories only."""

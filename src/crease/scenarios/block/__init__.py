@@ -1,0 +1,1 @@
+"""The compressed block with an equilibrium crease on its surface (``crease fold``)."""

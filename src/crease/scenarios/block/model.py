@@ -1,0 +1,515 @@
+r"""The compressed block with an equilibrium crease (paper Fig. 4): model, solver, branch, run directory.
+
+Physics (units: the block size H for lengths, mu for stresses). A block ``H`` wide and ``H`` deep, in
+plane strain, compressed horizontally to the stretch ``lambda`` by frictionless side walls on a
+frictionless bottom. Without a crease the state is homogeneous, ``x = lambda X, y = Y/lambda``, with
+energy ``E_0 = (mu/2)(lambda^2 + lambda^-2 - 2) H^2`` (whole block). With a crease at ``x = 0``, the
+surface segment T-C lies on the symmetry line (self-contact, frictionless); ``Delta E = E - E_0`` at the
+same ``lambda`` is reported in ``mu H^2``, whole body (both halves).
+
+Formulation (docs/crease.md). The *reference* fold length ``X_C`` (the surface segment ``0 <= X <= X_C``
+that is in contact) is prescribed, so that the mesh is graded towards C where C actually is, and the
+compression ``lambda`` is the unknown: the contact on T-C is bilateral (``x = 0`` at every node of the
+segment, frictionless) and one extra equation fixes ``lambda``: the edge intensity at C vanishes,
+``K = 0`` (``crease.fold.observables.edge_intensity``, a fit of the contact traction next to C). A bilateral contact that ends at a point has a square-root singular traction
+``K s^{-1/2}`` there (a punch edge, K of either sign); the equilibrium crease is the one with ``K = 0``
+(Signorini: ``K > 0`` means penetration beyond C, ``K < 0`` a tensile contact traction), which leaves
+the regular ``s^{1/2}`` traction and the ``s^{3/2}`` gap of the cusp. The resulting state is checked a
+posteriori as a Signorini solution: the traction on T-C non-negative, no penetration beyond C
+(``crease.fe.contact``). The extra equation is solved together with the equilibrium by a bordered Newton
+method (Schur complement of the scalar unknown).
+
+A prescribed ``lambda`` or ``L`` is reached by a secant iteration on ``ln X_C`` (``crease.scenarios.block.job``),
+each iterate a solve at prescribed ``X_C``. States are carried from one ``X_C`` (and mesh) to the next
+by the self-similarity of the crease near T, ``delta_new(X) = s delta_old(X/s)`` for the crease's own field
+``delta`` with ``s = X_C,new / X_C,old``, joined to the far field scaled in amplitude
+(``transfer_state``), at the compression that the fold-length law predicts. The procedure (seed, follow,
+K = 0, refine, rescale) and why each step is there: docs/crease.md.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import ngsolve as ngs
+
+from crease.fe.body import Body
+from crease.fe.contact import ContactMetrics, ContactSurface
+from crease.fe.newton import Border, Newton, NewtonOptions
+from crease.errors import ConvergenceError
+from crease.fold.observables import edge_intensity_functional
+from crease.geometry.block import BlockDomain, block_mesh
+from crease.scenarios.block.config import VANISHING_STRETCH
+from crease.fe.materials import NeoHookean
+
+log = logging.getLogger(__name__)
+
+
+class _Stretch:
+    """The compression lambda of a model as the scalar unknown of a bordered solve (the wall DOFs move
+    with it along the border's ``fixed_direction``)."""
+
+    def __init__(self, model: "CreaseModel"):
+        self.model = model
+
+    def Get(self) -> float:  # noqa: N802 - the Parameter protocol of crease.fe.newton
+        return self.model.stretch
+
+    def Set(self, value: float) -> None:  # noqa: N802
+        self.model.stretch = float(value)
+
+
+def homogeneous_energy(stretch: float, area: float, mu: float = 1.0) -> float:
+    """Energy of the homogeneously compressed block, ``(mu/2)(lambda^2 + lambda^-2 - 2) * area``."""
+    return 0.5 * mu * (stretch**2 + stretch**-2 - 2.0) * area
+
+
+@dataclass
+class MeshOptions:
+    """Mesh grading, sizes in units of the reference fold length X_C (``max_size`` in H)."""
+
+    tip_size: float = 1e-3
+    cusp_size: float = 1e-6
+    fold_size: float = 0.05
+    layer_size: float = 0.05
+    layer_depth: float = 0.2
+    layer_width: float = 10.0
+    max_size: float = 0.1
+    grading: float = 0.25
+
+
+class CreaseModel:
+    """Spaces, Lagrangian, contact surface and the two solvers for one mesh of the creased block."""
+
+    def __init__(self, domain: BlockDomain, mesh_options: MeshOptions | None = None,
+                 material: NeoHookean | None = None, options: NewtonOptions | None = None,
+                 surface_tension: float = 0.0):
+        self.domain = domain
+        self.mesh_options = mesh_options or MeshOptions()
+        self.material = material or NeoHookean()
+        mo = self.mesh_options
+        t = time.perf_counter()
+        self.mesh = block_mesh(domain, tip_size=mo.tip_size, cusp_size=mo.cusp_size, fold_size=mo.fold_size,
+                               layer_size=mo.layer_size, layer_depth=mo.layer_depth, layer_width=mo.layer_width,
+                               max_size=mo.max_size,
+                               grading=mo.grading)
+        self.mesh_time = time.perf_counter() - t
+        mesh = self.mesh
+        self.body = Body(mesh, geometry="plane", material=self.material, dirichlet_x="axis|wall",
+                         dirichlet_y="bottom")
+        self.space, self.state, self.lagrangian = self.body.space, self.body.state, self.body.lagrangian
+        self.vx, self.vy, self.vp = self.space.components
+        # optional surface tension on the free surface beyond C (gamma / (mu H)); a regulariser of the
+        # mesh-scale wrinkling of the compressed surface during seeding, ramped to zero afterwards
+        self.surface_tension = ngs.Parameter(float(surface_tension))
+        self.body.add_surface_tension(self.surface_tension, "top")
+        off_y = self.space.Range(1).start
+        self.contact = ContactSurface(self.vx, "fold|top", offset=0, weight=2.0, mu=self.material.mu)
+        self.contact_y = ContactSurface(self.vy, "fold|top", offset=off_y, weight=2.0)
+        xc = domain.fold_reference_length
+        self.fold_nodes = self.contact.vertex_X <= xc * (1 + 1e-9)
+        self.cusp_vertex = int(np.argmin(np.abs(self.contact.vertex_X - xc)))
+        # u_x on the wall: (lambda - 1) W at the vertex DOFs (bubbles 0)
+        wall, wall_all = set(), set()
+        for el in mesh.Elements(ngs.BND):
+            if el.mat == "wall":
+                wall.update(v.nr for v in el.vertices)
+                wall_all.update(self.vx.GetDofNrs(el))
+        self.wall_dofs = np.array(sorted(self.vx.GetDofNrs(ngs.NodeId(ngs.VERTEX, v))[0] for v in wall), dtype=int)
+        self.wall_bubbles = np.array(sorted(wall_all - set(self.wall_dofs.tolist())), dtype=int)
+        self.options = options or NewtonOptions(atol=1e-12, rtol=1e-11, max_iterations=40, inverse="umfpack")
+        self.newton = Newton(self.lagrangian, self.state, self.options)
+        self.stretch = 1.0
+        self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
+
+    # --- state -----------------------------------------------------------------------------------
+    @property
+    def ndof(self) -> int:
+        return self.space.ndof
+
+    @property
+    def vec(self) -> np.ndarray:
+        return self.state.vec.FV().NumPy()
+
+    def set_stretch(self, stretch: float) -> None:
+        self.stretch = float(stretch)
+        self.vec[self.wall_dofs] = (self.stretch - 1.0) * self.domain.half_width
+        self.vec[self.wall_bubbles] = 0.0
+
+    def set_homogeneous(self, stretch: float) -> None:
+        """The uncreased state: x = lambda X, y = -D + (Y + D)/lambda (the bottom stays at y = -D),
+        p = mu / lambda^2 (zero top traction)."""
+        ux, uy, p = self.state.components
+        ux.Set((stretch - 1) * ngs.x)
+        uy.Set((1 / stretch - 1) * (ngs.y + self.domain.depth))
+        p.Set(self.material.mu / stretch**2)
+        self.set_stretch(stretch)
+
+    def residual(self) -> np.ndarray:
+        return self.body.residual()
+
+    def energy(self) -> float:
+        """Energy of the whole block (mu H^2): the Lagrangian, whose multiplier term vanishes at equilibrium."""
+        return float(self.lagrangian.Energy(self.state.vec))
+
+    def energy_difference(self) -> float:
+        return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material.mu)
+
+    def contact_metrics(self) -> ContactMetrics:
+        return self.contact.metrics(self.vec, self.residual(), self.domain.fold_reference_length)
+
+    # --- saving and restoring a solved state (checkpoints) -----------------------------------------
+    def save_state(self, path) -> None:
+        """Write the state, the compression and what rebuilds the mesh to ``path`` (npz, atomically)."""
+        from dataclasses import asdict
+
+        from crease import io
+
+        d = self.domain
+        meta = {"fold_reference_length": d.fold_reference_length, "half_width": d.half_width,
+                "depth": d.depth, "stretch": self.stretch, "ndof": self.ndof,
+                "surface_tension": float(self.surface_tension.Get()), **asdict(self.mesh_options)}
+        io.write_npz_atomic(Path(path), vec=self.vec, **{k: np.asarray(v) for k, v in meta.items()})
+
+    @classmethod
+    def load_state(cls, path, **kwargs) -> "CreaseModel":
+        """The model saved by ``save_state``: the same mesh is rebuilt (netgen is deterministic; the DOF
+        count is checked) and the state restored."""
+        with np.load(path) as f:
+            meta = {k: f[k].item() for k in f.files if k != "vec"}
+            vec = f["vec"].copy()
+        mo = MeshOptions(**{k: meta[k] for k in MeshOptions.__dataclass_fields__})
+        domain = BlockDomain(fold_reference_length=meta["fold_reference_length"],
+                             half_width=meta["half_width"], depth=meta["depth"])
+        model = cls(domain, mo, surface_tension=meta["surface_tension"], **kwargs)
+        if model.ndof != meta["ndof"] or vec.size != model.ndof:
+            raise ConvergenceError(f"crease state {path}: the rebuilt mesh has {model.ndof} DOFs, the saved "
+                                   f"state {vec.size}", reason="checkpoint")
+        model.vec[:] = vec
+        model.stretch = float(meta["stretch"])
+        return model
+
+    # --- the fold as a bilateral contact ---------------------------------------------------------
+    def _fold_fixed(self) -> np.ndarray:
+        self.contact.set_active(self.fold_nodes)
+        return self.contact.fixed_dofs()
+
+    def seed(self, stretch: float = 0.75, steps: int = 10) -> None:
+        """A first creased state: from the homogeneous state at ``stretch``, move the fold surface (both
+        components) along straight lines onto the symmetry line, ``(lambda X, 0) -> (0, y_T + X/sqrt2)``
+        with ``y_T`` the homogeneous top lowered by ``X_C/sqrt2``, then release its tangential motion
+        (frictionless contact).
+
+        Why this path (docs/crease.md): pushing only the x-component leaves the corner T at 90 degrees
+        in the limit and Newton stalls; the fold must be seeded at a compression above the creasing
+        threshold (at 0.64 the free surface next to the seed folds at the mesh scale and Newton stalls
+        at f ~ 0.05 of the path).
+        """
+        self.set_homogeneous(stretch)
+        xc = self.domain.fold_reference_length
+        fx = self._fold_fixed()
+        cy = self.contact_y
+        cy.set_active(self.fold_nodes)
+        fy = cy.fixed_dofs()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        # u_y of T: the homogeneous top, lowered by X_C/sqrt2 (the fold solution's T for a fold of X_C)
+        y_t = self.domain.depth * (1.0 / stretch - 1.0) - xc / math.sqrt(2.0)
+        target[cy.vertex_dofs[self.fold_nodes] + cy.offset] = y_t + cy.vertex_X[self.fold_nodes] / math.sqrt(2.0)
+        nfold = int(self.fold_nodes.sum())
+        target[fy[nfold:]] = 0.0
+        fixed = np.concatenate([fx, fy])
+        start, final = self.vec[fixed].copy(), target[fixed].copy()
+        self.newton.set_fixed(fixed)
+        for f in np.linspace(1.0 / steps, 1.0, steps):
+            self.newton.solve_fixed_to(start + f * (final - start), fixed)
+        self.newton.set_fixed(fx)
+        self.newton.solve()
+
+    def follow_stretch(self, stretch: float):
+        """Move the side walls to ``stretch`` with the fold held (bilateral) and solve.
+
+        The walls move through ``solve_fixed_to`` (tangent predictor of the jump). Writing the new wall
+        values into the state first leaves the predictor nothing to predict, distorts the wall
+        elements and made Newton fail at lambda = 0.71 (docs/crease.md, items 4-5); with the predictor
+        the fold follows lambda to 0.678.
+        """
+        fx = self._fold_fixed()
+        self.newton.set_fixed(fx)
+        fixed = np.concatenate([self.wall_dofs, self.wall_bubbles])
+        values = np.concatenate([np.full(self.wall_dofs.size, (stretch - 1.0) * self.domain.half_width),
+                                 np.zeros(self.wall_bubbles.size)])
+        rep = self.newton.solve_fixed_to(values, fixed)
+        self.stretch = float(stretch)
+        return rep
+
+    def solve_fold(self, *, intensity_target: float = 0.0) -> dict:
+        """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and the edge intensity at C
+        ``K = intensity_target`` (``crease.fold.observables.edge_intensity``), the compression ``lambda`` the extra
+        unknown (it moves the wall DOFs). Returns a report dict; raises ConvergenceError."""
+        fx = self._fold_fixed()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        self.vec[fx] = target[fx]
+        self.newton.set_fixed(fx)
+        a = edge_intensity_functional(self)  # K = a . R (a local to u_x = global)
+        a_full = np.zeros(self.ndof)
+        a_full[: a.size] = a
+        ew = np.zeros(self.ndof)
+        ew[self.wall_dofs] = self.domain.half_width
+        border = Border(parameter=_Stretch(self), target=intensity_target, residual_functional=a_full,
+                        fixed_direction=ew, weight=self.domain.fold_reference_length)
+        t0 = time.perf_counter()
+        try:
+            rep = self.newton.solve(border=border)
+        except ConvergenceError as exc:
+            raise ConvergenceError(f"fold solve: {exc}", reason="fold solve") from None
+        self.last_solve = {"iterations": rep.iterations, "merit": rep.residual, "stretch": self.stretch,
+                           "converged_by": rep.converged_by, "history": rep.history,
+                           "wall_s": time.perf_counter() - t0}
+        return self.last_solve
+
+    def solve_equilibrium(self, *, first_step: float = 0.01, fine_below: float = 0.66,
+                          fine_step: float = 0.0025, approach: float = 0.2) -> dict:
+        """From a seeded fold (K < 0), follow lambda down until K has risen to ``approach`` times its
+        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_fold``).
+
+        Why in two stages (docs/crease.md): ``K = 0`` is far from the seed (K = -0.12 at 0.75 for
+        X_C = 0.05 H), and the bordered solve from there stalls; following lambda with the tangent
+        predictor keeps every state an equilibrium of the bilateral fold.
+        """
+        from crease.fold.observables import edge_intensity
+
+        k_seed = edge_intensity(self)
+        lam, step = self.stretch, first_step
+        while True:
+            target = lam - step
+            try:
+                self.follow_stretch(target)
+            except ConvergenceError:
+                step *= 0.5
+                if step < 1e-5:
+                    raise ConvergenceError(f"crease: the fold could not be followed below lambda = {lam:.5f}",
+                                           reason="fold path")
+                continue
+            lam = target
+            k = edge_intensity(self)
+            log.debug("fold path: lambda %.5f, K %.4e", lam, k)
+            if k >= approach * k_seed:
+                break
+            if lam < fine_below + 1e-12:
+                step = min(step, fine_step)
+        return self.solve_fold(intensity_target=0.0)
+
+    def cusp_traction(self) -> float:
+        self._fold_fixed()
+        tv, _ = self.contact.nodal_tractions(self.residual())
+        return float(tv[self.cusp_vertex])
+
+    def carried_to(self, domain: BlockDomain | None = None, mesh_options: MeshOptions | None = None,
+                   *, scale: float = 1.0, stretch_guess: float | None = None) -> "CreaseModel":
+        """A model on a new mesh (finer at C, or for another fold length) whose state is this one carried
+        over by the similarity map (``transfer_state``) and solved again for ``K = 0``.
+
+        With ``stretch_guess`` the carried state is also compressed homogeneously to that stretch
+        (``transfer_state``). Why: at the old lambda a smaller crease has K != 0, and the singular
+        traction at C stalls the first Newton solve (X_C 0.045 -> 0.0405 H: residual stuck at 2e-5 at C);
+        from the old lambda the bordered solve must change lambda by ~1e-3 at once, and its line search
+        stalls too (0.0429 -> 0.0407 H). Near the predicted lambda, K is small and the bordered solve
+        converges in 4 iterations."""
+        domain = domain or self.domain
+        mesh_options = mesh_options or self.mesh_options
+        failures = []
+        for variant in mesh_variants(mesh_options):
+            new = CreaseModel(domain, variant, self.material, self.options)
+            transfer_state(self, new, scale, stretch=stretch_guess)
+            # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever
+            # the guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
+            try:
+                new.solve_fold(intensity_target=0.0)
+                if failures:
+                    log.info("the crease of X_C = %.6g H converged on mesh variant layer_width = %.4g X_C "
+                             "(%s)", domain.fold_reference_length, variant.layer_width, "; ".join(failures))
+                return new
+            except ConvergenceError as exc:
+                failures.append(f"layer_width {variant.layer_width:.4g}: {exc}")
+        raise ConvergenceError(f"the crease of X_C = {domain.fold_reference_length:.6g} H did not converge on "
+                               f"{len(failures)} meshes ({failures[0]})", reason="fold solve")
+
+
+def mesh_variants(options: MeshOptions, count: int = 3):
+    """``options`` and ``count - 1`` neighbouring meshes (the end of the uniform surface layer moved by
+    1 %, 2 %, ...): the same discretisation of the same crease on another netgen mesh.
+
+    Why: on some meshes the P2/P1 tangent of the compressed surface has a near-singular spurious
+    pressure mode (measured at X_C = 0.0112 H: a checkerboard of the pressure along the surface at the
+    end of the uniform layer, scaled condition number 2.6e11 against 1e9-1e10 on the neighbouring
+    meshes); Newton then stalls at a merit of 1e-8 whatever the direct solver, while the next mesh
+    converges to 1e-14 (docs/crease.md)."""
+    yield options
+    for k in range(1, count):
+        yield replace(options, layer_width=options.layer_width * (1.0 + 0.01 * k))
+
+
+def quantized_length(x: float, digits: int = 6) -> float:
+    """``x`` rounded to ``digits`` significant digits: a reference fold length that is the same on
+    every machine. Netgen's mesh changes with the last bit of its input (X_C = 0.0343951297207891 H:
+    2274 vertices; 0.03439512972078908 H: 2310), so an X_C computed from a solved state must not carry
+    that state's round-off into the mesh."""
+    return float(f"{x:.{digits - 1}e}")
+
+
+# --- carrying a state to another mesh / fold length -------------------------------------------------
+def _node_points(space, mesh):
+    """Vertex points and edge midpoints of a mesh, with the DOF numbers of ``space`` at them."""
+    verts = np.array([v.point for v in mesh.vertices])
+    vdofs = np.array([space.GetDofNrs(ngs.NodeId(ngs.VERTEX, i))[0] for i in range(mesh.nv)], dtype=int)
+    edges = list(mesh.edges)
+    ev = np.array([[v.nr for v in e.vertices] for e in edges], dtype=int)
+    mids = 0.5 * (verts[ev[:, 0]] + verts[ev[:, 1]])
+    if space.globalorder >= 2:
+        edofs = np.array([space.GetDofNrs(e)[0] for e in edges], dtype=int)
+    else:
+        edofs = np.zeros(0, dtype=int)
+    return verts, vdofs, ev, mids, edofs
+
+
+def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch: float | None = None) -> None:
+    """Set ``new``'s state from ``old``'s, for a crease scaled by ``s = scale`` at the compression
+    ``stretch`` (default: the old one).
+
+    The old state is split into the homogeneous compression about the bottom on the axis,
+    ``H(X) = (lambda X, -D + (Y + D)/lambda)``, and the crease's own field ``delta = x - H(X)``. The new
+    state is ``H_new(X) + w s delta_old(X/s) + (1 - w) s delta_old(X)``:
+
+    * near T (``|X| < R1``, ``w = 1``) the similarity map: the fold and the cusp are scale-free;
+    * far from it (``|X| > R2``, ``w = 0``) the old far field with its amplitude scaled by ``s``: far away
+      the crease acts like a dislocation whose Burgers vector is ~L, and this field already satisfies
+      the wall and bottom conditions (the similarity map alone does not: it moved the bottom by
+      ``(1 - s) D (1/lambda - 1)`` and left a kink at ``Y = -sD`` that the first Newton steps had to
+      remove, exciting the soft surface modes next to C);
+    * a smooth window between. The pressure is carried the same way, about ``mu / lambda^2``.
+    For ``s = 1`` at the old stretch this is the interpolation of the old state.
+    """
+    s = float(scale)
+    d = old.domain
+    lam_o = old.stretch
+    lam_n = lam_o if stretch is None else float(stretch)
+    mu = old.material.mu
+    xc = max(d.fold_reference_length, new.domain.fold_reference_length)
+    r2 = min(0.25, 0.45 * min(s, 1.0) * min(d.half_width, d.depth))
+    r1 = min(3.0 * xc, 0.5 * r2)
+    ux_o, uy_o, p_o = old.state.components
+
+    def crease_field(Q):
+        """delta_old (x, y) and the pressure perturbation at reference points Q (clipped to the domain)."""
+        Qc = np.column_stack([np.clip(Q[:, 0], 0.0, d.half_width), np.clip(Q[:, 1], -d.depth, 0.0)])
+        mp = old.mesh(Qc[:, 0], Qc[:, 1])
+        dx = np.array(ux_o(mp)).ravel() + Qc[:, 0] * (1.0 - lam_o)
+        dy = np.array(uy_o(mp)).ravel() + (Qc[:, 1] + d.depth) * (1.0 - 1.0 / lam_o)
+        return dx, dy, np.array(p_o(mp)).ravel() - mu / lam_o**2
+
+    def phi(P):
+        rad = np.hypot(P[:, 0], P[:, 1])
+        t = np.clip((rad - r1) / (r2 - r1), 0.0, 1.0)
+        w = np.cos(0.5 * np.pi * t) ** 2
+        near, far = crease_field(P / s), crease_field(P)
+        dx = s * (w * near[0] + (1.0 - w) * far[0])
+        dy = s * (w * near[1] + (1.0 - w) * far[1])
+        dp = w * near[2] + (1.0 - w) * s * far[2]  # stresses: scale-free near T, ~ L/r far away
+        ux = dx + P[:, 0] * (lam_n - 1.0)
+        uy = dy + (P[:, 1] + new.domain.depth) * (1.0 / lam_n - 1.0)
+        return ux, uy, dp + mu / lam_n**2
+
+    vec = new.vec
+    verts, vdofs, ev, mids, edofs = _node_points(new.vx, new.mesh)
+    uxv, uyv, pv = phi(verts)
+    uxm, uym, _ = phi(mids)
+    off_y, off_p = new.space.Range(1).start, new.space.Range(2).start
+    _, vdofs_y, _, _, edofs_y = _node_points(new.vy, new.mesh)
+    _, vdofs_p, _, _, _ = _node_points(new.vp, new.mesh)
+    vec[vdofs] = uxv
+    vec[edofs] = 8.0 * (0.5 * (uxv[ev[:, 0]] + uxv[ev[:, 1]]) - uxm)
+    vec[off_y + vdofs_y] = uyv
+    vec[off_y + edofs_y] = 8.0 * (0.5 * (uyv[ev[:, 0]] + uyv[ev[:, 1]]) - uym)
+    vec[off_p + vdofs_p] = pv
+    new.set_stretch(lam_n)
+    # the bottom keeps u_y = 0 exactly
+    bottom = set()
+    for el in new.mesh.Elements(ngs.BND):
+        if el.mat == "bottom":
+            bottom.update(new.vy.GetDofNrs(el))
+    vec[off_y + np.array(sorted(bottom), dtype=int)] = 0.0
+    axis = set()
+    for el in new.mesh.Elements(ngs.BND):
+        if el.mat == "axis":
+            axis.update(new.vx.GetDofNrs(el))
+    vec[np.array(sorted(axis), dtype=int)] = 0.0
+
+
+COARSE_CUSP = 1e-2  # element size at C (units of X_C) for seeding, following and rescaling
+COARSE_TIP = 1e-3  # element size at T (units of X_C), the same
+
+
+def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
+                 seed_stretch: float = 0.75) -> CreaseModel:
+    """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
+    on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
+    to ``cusp_size`` and ``tip_size``."""
+    model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
+                        MeshOptions(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
+    model.seed(seed_stretch)
+    model.solve_equilibrium()
+    return refine_crease(model, cusp_size, tip_size)
+
+
+def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None = None) -> CreaseModel:
+    """Refine the mesh at C (and at T) a decade at a time down to ``cusp_size`` (``tip_size``), each state
+    carried over and solved again for K = 0. (The regular K = 0 field survives the interpolation, and
+    near T the carried fold solution does; the seeding fails on meshes graded below 1e-2 X_C at C and
+    1e-3 X_C at T, docs/crease.md.)"""
+    mo = model.mesh_options
+    cusp, tip = mo.cusp_size, mo.tip_size
+    tip_size = tip if tip_size is None else tip_size
+    while cusp > cusp_size * (1 + 1e-9) or tip > tip_size * (1 + 1e-9):
+        cusp, tip = max(cusp / 10.0, cusp_size), max(tip / 10.0, tip_size)
+        model = model.carried_to(mesh_options=MeshOptions(tip_size=tip, cusp_size=cusp))
+    return model
+
+
+def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = 1.5,
+                    depth: int = 4) -> CreaseModel:
+    """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again).
+
+    Taken in steps of at most ``max_ratio`` in X_C; a step that fails is halved (in ln X_C), ``depth``
+    times at most. (Measured from X_C = 0.05 H down to 0.0029 H: steps of 10 % and of 50 % all converge,
+    3-7 bordered iterations each; docs/crease.md.)"""
+    x0, x1 = math.log(model.domain.fold_reference_length), math.log(fold_reference_length)
+    n = max(1, math.ceil(abs(x1 - x0) / math.log(max_ratio) - 1e-9))
+    for k in range(1, n + 1):
+        model = _rescale_step(model, math.exp(x0 + (x1 - x0) * k / n), depth)
+    return model
+
+
+def stretch_predictor(stretch: float, scale: float) -> float:
+    """lambda of the crease rescaled by ``scale`` in X_C, by the fold-length law:
+    ``lambda_0 - lambda ~ L^2 ~ X_C^2``."""
+    return VANISHING_STRETCH - (VANISHING_STRETCH - stretch) * scale**2
+
+
+def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
+    xc = quantized_length(xc)
+    s = xc / model.domain.fold_reference_length
+    try:
+        return model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,
+                                stretch_guess=stretch_predictor(model.stretch, s))
+    except ConvergenceError:
+        if depth == 0:
+            raise
+    mid = math.sqrt(xc * model.domain.fold_reference_length)
+    return _rescale_step(_rescale_step(model, mid, depth - 1), xc, depth - 1)

@@ -1,0 +1,1 @@
+"""The furrow: a gel slab whose free surface is pulled in by a deflating liquid inclusion."""

@@ -1,0 +1,587 @@
+"""Quasi-static deflation of the inclusion: adaptive steps in the volume, monitors, stop reasons.
+
+The load parameter is the inclusion volume fraction V/V0 (liquid model: the prescribed volume; the
+contracting model: the volume of the shrunk wall). Each step is predicted by linear extrapolation of the
+last two states (secant predictor), corrected by Newton, cut back on failure and grown when Newton
+converges in few iterations. After each converged step the monitors look for the reasons a furrow run
+ends (DESIGN.md section 5) *before* Newton fails:
+
+``wall_instability``   an element at the inclusion wall has (nearly) inverted: the wall creases
+``surface_folding``    the free surface folds at the mesh scale (local surface stretch collapses, or a
+                       surface point crosses the symmetry line x = 0, or the tip curvature turns negative)
+``target_reached``     V/V0 reached ``final_volume``
+``max_curvature``      kappa * ell reached ``max_curvature``
+``loss_of_stability``  the lowest eigenvalue of the constrained Hessian turned negative (crease.fe.stability):
+                       a bifurcation, or a limit point of the volume-controlled path
+``solver_failure``     Newton failed at the smallest step with no monitor triggered
+``max_steps``          the step budget ran out
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import ngsolve as ngs
+
+from crease.errors import ConvergenceError
+from crease.scenarios.furrow.model import InclusionModel
+from crease.scenarios.furrow.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
+from crease.fe.energy import deformed_line_element
+from crease.fe.newton import Border, Newton
+
+log = logging.getLogger(__name__)
+
+#: the incompressible solution has det F = 1; an element whose mean det F falls below this is so
+#: distorted that the mesh no longer resolves the deformation there (mesh-scale folding)
+MIN_DET_F = 0.8
+#: the free surface has folded at the mesh scale where its stretch collapses locally: a segment
+#: compressed to below FOLD_RATIO times the median stretch of its neighbours (a smooth furrow varies
+#: slowly on the sample scale), or below the absolute floor MIN_SURFACE_STRETCH
+FOLD_RATIO = 0.6
+MIN_SURFACE_STRETCH = 0.2
+#: radius (in units of R) around the foot of the inclusion: elements with a vertex inside are excluded
+#: from the det F monitor; and the det F below which an element there counts as inverted
+FOOT_RADIUS = 0.06
+MIN_FOOT_DET_F = 0.2
+#: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
+#: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
+#: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
+#: stop reasons that are located by refining the step (the others end the run where they occur)
+EVENTS = ("wall_instability", "surface_folding", "loss_of_stability")
+#: Tip control: the stretch x(X_1)/X_1 of the surface vertex nearest X_1 (units of ell) is prescribed;
+#: X_1 is well inside the tip radius (1/kappa > 0.019 ell on every stable furrow measured).
+TIP_CONTROL_X = 1e-3
+#: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
+#: the start of the branch (at the turning points measured, 30 to several hundred times).
+TURNING_RATIO = 20.0
+#: Once a mode has gone unstable, the stability solve also looks near -TRACK_SHIFT kappa^2 (ell = 1).
+TRACK_SHIFT = 0.05
+#: Between the regular stability checks of a large mesh, one is made whenever kappa has grown by
+#: this factor since the last.
+SHARPENING_RATIO = 1.1
+WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
+
+
+@dataclass
+class StepRecord:
+    """Observables of one converged step, in units of ell and mu."""
+
+    step: int
+    volume_fraction: float
+    volume: float
+    pressure: float
+    d: float
+    kappa: float
+    kappa_resolved: bool
+    energy: float
+    newton_iterations: int
+    min_det_F: float
+    foot_min_det_F: float
+    min_surface_stretch: float
+    wall_min_stretch: float
+    min_eigenvalue: float
+    surface_x: np.ndarray = field(repr=False)
+    surface_y: np.ndarray = field(repr=False)
+    wall_s: float = 0.0
+    tip_stretch: float = float("nan")  # surface stretch at the tip (NaN in checkpoints of older versions)
+    past_volume_minimum: bool = False  # the step lies beyond the first minimum of V along the branch
+
+
+@dataclass
+class StopInfo:
+    reason: str
+    message: str
+    where: tuple[float, float] | None = None
+    details: dict = field(default_factory=dict)
+
+
+class Deflation:
+    """Drives one ``InclusionModel`` from its current state towards ``final_volume``."""
+
+    def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
+                 initial_step: float, max_step: float, min_step: float, max_steps: int,
+                 locate_tolerance: float = 1e-3, stability_every: int | None = None,
+                 control: str | None = None, follow_unstable: bool = False):
+        self.model = model
+        self.solver = Newton(model.lagrangian, model.state)
+        self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
+        self.final_volume = final_volume
+        self.max_curvature = max_curvature
+        self.step_size = initial_step
+        self.max_step = max_step
+        self.min_step = min_step
+        self.max_steps = max_steps
+        self.locate_tolerance = locate_tolerance
+        # the liquid inclusion is followed in the tip deflection d after its first volume step, so that
+        # limit points of the volume (where the volume-controlled furrow would jump) are passed
+        # ``tip``: the stretch of the surface next to the tip is prescribed instead of d; it falls
+        # monotonically where d and V both turn (the tip sharpening at a nearly fixed load)
+        self.control = control or ("deflection" if model.inclusion == "liquid" else "volume")
+        if self.control not in ("volume", "deflection", "tip", "arclength"):
+            raise ValueError(f"control must be 'volume', 'deflection', 'tip' or 'arclength' "
+                             f"(got {self.control!r})")
+        self.mode = "volume"
+        self.border: Border | None = None
+        self.limit_points: list[dict] = []
+        # follow_unstable: record where the branch loses stability and go on along it (the unstable
+        # furrow beyond the crease nucleation) instead of stopping there
+        self.follow_unstable = follow_unstable
+        self.instabilities: list[dict] = []
+        self._jump_from: int | None = None
+        self._last_step = initial_step
+        from crease.fe.stability import StabilityAnalysis
+
+        self.stability = StabilityAnalysis(model)
+        # the eigenvalue solve costs about one factorisation: every step on small meshes (0: never)
+        if stability_every is None:
+            stability_every = 1 if model.space.ndof < 30000 else 5
+        self.stability_every = stability_every
+        self._mode_location: tuple[float, float] | None = None
+        self._eig_max = 0.0
+        self._wall_lengths: np.ndarray | None = None
+        self.timing = {"stability": 0.0}
+        self._l2 = ngs.L2(model.mesh, order=0)
+        self._detf = ngs.GridFunction(self._l2)
+        self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
+        # The foot of the inclusion on the bonded bottom is a stress singularity: elements there are
+        # distorted at every resolution, so they are monitored apart (``foot_min_det_F``).
+        dom = model.domain
+        foot = math.sqrt(max(dom.radius**2 - dom.center_height**2, 0.0))
+        near_foot = np.array([
+            min(math.hypot(p[0] - foot, p[1]) for p in (model.mesh.vertices[v.nr].point for v in el.vertices))
+            < FOOT_RADIUS * dom.radius for el in model.mesh.Elements(ngs.VOL)])
+        self._foot = near_foot if dom.center_height < dom.radius else np.zeros_like(near_foot)
+        self._prev_vec: np.ndarray | None = None
+        self._prev_vt = 0.0
+        self._prev_load: float | None = None
+        self._slope0: float | None = None  # -d(tip stretch)/dd at the start (turning points in d)
+        self._kappa_checked = math.inf  # kappa at the last accepted step with a stability check
+        # (omega, kappa) of the last negative eigenvalue at an accepted step: that mode is followed
+        self._unstable_mode: tuple[float, float] | None = None
+        self._check_every_step = False  # set once a loss of stability is being located
+        self._before: StepRecord | None = None  # the accepted step before the last
+
+    # --- load ---------------------------------------------------------------------------------
+    def set_load(self, fraction: float) -> None:
+        m = self.model
+        if m.inclusion == "liquid":
+            m.v_target.Set(fraction * m.reference_volume)
+        else:
+            m.set_wall_contraction(fraction ** (1.0 / (3 if m.axisymmetric else 2)))
+
+    # --- one step -----------------------------------------------------------------------------
+    def observe(self, step: int, fraction: float, iterations: int) -> StepRecord:
+        m = self.model
+        ux, uy = m.state.components[0], m.state.components[1]
+        x, y = self.sampler.deformed(m.mesh, ux, uy)
+        tip = tip_curvature(self.sampler.X, x, y, self.sampler.vertex_X)
+        self._detf.Set(m.det_F())
+        min_eig = float("nan")
+        # on large meshes the stability is checked every few steps, but at every step once the tip
+        # sharpens fast: the mode that goes unstable there is local to the tip and is seen near zero
+        # only within a step of crossing it (crease.fe.stability)
+        due = self._check_every_step or tip.kappa > SHARPENING_RATIO * self._kappa_checked
+        if step > 0 and self.stability_every and (step % self.stability_every == 0 or due):
+            min_eig = self._lowest_eigenvalue(tip.kappa)
+            self._eig_max = max(self._eig_max, min_eig)
+        return StepRecord(
+            step=step, volume_fraction=fraction, volume=m.volume(), pressure=m.inclusion_pressure,
+            d=deflection(y), kappa=tip.kappa, kappa_resolved=tip.resolved, tip_stretch=tip.stretch,
+            energy=m.energy(),
+            newton_iterations=iterations, min_det_F=self._min_det_f(~self._foot),
+            foot_min_det_F=self._min_det_f(self._foot),
+            min_surface_stretch=float(surface_stretch(self.sampler.X, x, y).min()),
+            wall_min_stretch=self.wall_min_stretch(), min_eigenvalue=min_eig, surface_x=x, surface_y=y,
+        )
+
+    def _tracking_shift(self, kappa: float) -> float | None:
+        """Second shift of the stability solve once a mode has gone unstable (crease.fe.stability).
+
+        Unstable means a negative eigenvalue seen at an accepted step, or a minimum of V passed (the
+        step may have jumped over the zero crossing). A tip mode's eigenvalue falls like -mu kappa^2
+        (measured about -0.02 kappa^2, ell = 1): the shift -TRACK_SHIFT kappa^2, or twice the last value
+        scaled by kappa^2 if that is lower, keeps it in the window of the second solve.
+        """
+        if not math.isfinite(kappa) or (self._unstable_mode is None and not self.limit_points):
+            return None
+        shift = -TRACK_SHIFT * kappa**2
+        if self._unstable_mode is not None:
+            omega, kappa0 = self._unstable_mode
+            shift = min(shift, 2.0 * omega * (kappa / kappa0) ** 2)
+        return shift
+
+    def _lowest_eigenvalue(self, kappa: float) -> float:
+        """The lowest constrained eigenvalue of the current state (and where its mode is largest)."""
+        t = time.perf_counter()
+        report = self.stability(track_shift=self._tracking_shift(kappa))
+        self.timing["stability"] += time.perf_counter() - t
+        self._mode_location = report.mode_location
+        return float(report.eigenvalues[0])
+
+    def _min_det_f(self, mask: np.ndarray) -> float:
+        vals = self._detf.vec.FV().NumPy()
+        return float(vals[mask].min()) if mask.any() else float("nan")
+
+    def _wall_stretches(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean stretch of each wall segment along the wall (the hoop compression in 2D), and its index."""
+        m = self.model
+        ux, uy = m.state.components[0], m.state.components[1]
+        bnd = m.mesh.Boundaries("inclusion")
+        vals = ngs.Integrate(deformed_line_element(ux, uy), m.mesh, definedon=bnd, element_wise=True)
+        if self._wall_lengths is None:  # reference segment lengths: fixed, computed once
+            lens = ngs.Integrate(ngs.CF(1.0), m.mesh, definedon=bnd, element_wise=True).NumPy().copy()
+            self._wall_index = np.nonzero(lens > 0)[0]
+            self._wall_lengths = lens[self._wall_index]
+        return vals.NumPy()[self._wall_index] / self._wall_lengths, self._wall_index
+
+    def wall_min_stretch(self) -> float:
+        st, _ = self._wall_stretches()
+        return float(st.min()) if st.size else float("nan")
+
+    def _wall_min_location(self) -> tuple[float, float]:
+        st, idx = self._wall_stretches()
+        el = list(self.model.mesh.Elements(ngs.BND))[int(idx[int(np.argmin(st))])]
+        return _element_center(self.model.mesh, el)
+
+    def check(self, rec: StepRecord, prev: StepRecord | None) -> StopInfo | None:
+        """The monitors; None if the step is healthy."""
+        if rec.foot_min_det_F < MIN_FOOT_DET_F:
+            i = int(np.argmin(np.where(self._foot, self._detf.vec.FV().NumPy(), np.inf)))
+            where = tuple(self._centers[i])
+            return StopInfo("wall_instability", f"the foot of the inclusion (a singular corner on the "
+                            f"bonded bottom) inverts: element at X = ({where[0]:.4g}, {where[1]:.4g}) ell "
+                            f"has mean det F = {rec.foot_min_det_F:.3g}", where,
+                            {"foot_min_det_F": rec.foot_min_det_F, "wall_min_stretch": rec.wall_min_stretch})
+        if rec.min_det_F < MIN_DET_F:
+            i = int(np.argmin(np.where(self._foot, np.inf, self._detf.vec.FV().NumPy())))
+            where = tuple(self._centers[i])
+            wall = self._distance_to_wall(where) < self._distance_to_top(where)
+            reason = "wall_instability" if wall else "surface_folding"
+            threshold = WALL_CREASE_STRETCH[self.model.geometry]
+            return StopInfo(reason, f"element at X = ({where[0]:.4g}, {where[1]:.4g}) ell has mean det F = "
+                            f"{rec.min_det_F:.3g}; smallest wall stretch {rec.wall_min_stretch:.3f} (creasing "
+                            f"threshold {threshold:.3f})", where,
+                            {"min_det_F": rec.min_det_F, "wall_min_stretch": rec.wall_min_stretch,
+                             "wall_crease_threshold": threshold,
+                             "wall_min_stretch_at": list(self._wall_min_location())})
+        # Past a minimum of V (deflection control) the volume-constrained Hessian is indefinite by
+        # construction: that is the limit point, recorded in ``limit_points``, not a new instability.
+        turned = self.mode != "volume" and (
+            bool(self.limit_points) or (prev is not None and rec.volume_fraction > prev.volume_fraction))
+        if rec.min_eigenvalue < 0 and not turned and self.follow_unstable:
+            if not self.instabilities:
+                self.instabilities.append({"step": rec.step, "volume_fraction": rec.volume_fraction,
+                                           "d_over_ell": rec.d, "kappa_ell": rec.kappa,
+                                           "min_eigenvalue": rec.min_eigenvalue,
+                                           "mode_at_ell": list(self._mode_location)})
+        elif rec.min_eigenvalue < 0 and not turned:
+            where = self._mode_location
+            return StopInfo("loss_of_stability", f"the constrained Hessian has a negative eigenvalue "
+                            f"{rec.min_eigenvalue:.3g} mu/ell^2; its mode is largest at X = "
+                            f"({where[0]:.4g}, {where[1]:.4g}) ell", where,
+                            {"min_eigenvalue": rec.min_eigenvalue})
+        st = surface_stretch(self.sampler.X, rec.surface_x, rec.surface_y)
+        fold = _surface_fold(st)
+        if fold is not None or rec.surface_x.min() < -1e-9 * max(1.0, abs(rec.surface_x).max()):
+            i = fold if fold is not None else int(np.argmin(rec.surface_x))
+            where = (float(self.sampler.X[i]), float(self.model.domain.thickness))
+            return StopInfo("surface_folding", f"free surface folds near X = {where[0]:.4g} ell (local "
+                            f"stretch {st[i]:.3f} against {np.median(st[max(i - 8, 0):i + 9]):.3f} around "
+                            f"it, min x = {rec.surface_x.min():.2e})", where,
+                            {"min_surface_stretch": float(st.min())})
+        if prev is not None and math.isfinite(prev.kappa) and not (rec.kappa > 0):
+            return StopInfo("surface_folding", "tip curvature lost (the tip folds at the mesh scale)",
+                            (0.0, self.model.domain.thickness), {"last_kappa": prev.kappa})
+        if rec.kappa >= self.max_curvature:
+            return StopInfo("max_curvature", f"kappa*ell = {rec.kappa:.4g} reached {self.max_curvature:g}")
+        if rec.volume_fraction <= self.final_volume * (1 + 1e-12) or (
+                self.mode != "volume" and rec.volume_fraction <= self.final_volume + self.locate_tolerance):
+            return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
+        return None
+
+    def _distance_to_wall(self, p) -> float:
+        d = self.model.domain
+        return abs(math.hypot(p[0], p[1] - d.center_height) - d.radius)
+
+    def _distance_to_top(self, p) -> float:
+        return abs(self.model.domain.thickness - p[1])
+
+    # --- the loop -----------------------------------------------------------------------------
+    # --- control: volume (V/V0 decreasing), tip deflection d or tip compression (increasing) ------
+    def _setup_border(self) -> None:
+        """Bordered control: V_target becomes an unknown, one displacement of the surface is prescribed.
+
+        Deflection (and arclength): u_y at the tip, c.u = -d. Tip: u_x of the surface vertex nearest
+        X_1 = ``TIP_CONTROL_X``, c.u = u_x(X_1)/X_1 = -(1 - lambda_1), lambda_1 = x(X_1)/X_1 the
+        stretch of the surface next to the tip. Either way the control variable is -c.u.
+        """
+        m = self.model
+        space = m.space
+        top = m.domain.thickness
+        tip = min(m.mesh.vertices, key=lambda v: v.point[0] ** 2 + (v.point[1] - top) ** 2)
+        uy_dof = space.Range(1).start + space.components[1].GetDofNrs(tip)[0]
+        p_dof = space.Range(3).start
+        c = np.zeros(space.ndof)
+        c[uy_dof] = 1.0
+        self._tip_row = c.copy()
+        if self.control == "tip":
+            v1 = min((v for v in m.mesh.vertices if abs(v.point[1] - top) < 1e-12 and v.point[0] > 0),
+                     key=lambda v: abs(v.point[0] - TIP_CONTROL_X))
+            c = np.zeros(space.ndof)
+            c[space.Range(0).start + space.components[0].GetDofNrs(v1)[0]] = 1.0 / v1.point[0]
+        b = np.zeros(space.ndof)
+        b[p_dof] = 1.0  # R_P = V_target - V(u)
+        self.border = Border(parameter=m.v_target, load_gradient=b, constraint=c, target=0.0)
+
+    def _bordered_control(self) -> float:
+        """The control variable of the current state, -c.u (d, or the tip compression 1 - lambda_1)."""
+        return -float(self.border.constraint @ self.model.state.vec.FV().NumPy())
+
+    def _control(self, rec: StepRecord) -> float:
+        """The control variable of ``rec``, which is the current state."""
+        if self.mode == "arclength":
+            return self._s
+        return rec.volume_fraction if self.mode == "volume" else self._bordered_control()
+
+    def _apply_control(self, target: float) -> None:
+        if self.mode == "volume":
+            self.set_load(target)
+        elif self.mode in ("deflection", "tip"):
+            self.border.target = -target  # u_y(tip) = -d, or u_x(X_1)/X_1 = -(1 - lambda_1)
+        else:
+            # pseudo-arclength in the plane (d / scale, V/V0): the step ds is taken along the secant
+            # (t_d, t_v) of the last two states, d = -u_y(tip), V/V0 = V_target / V0
+            (d0, v0), (d1, v1) = self._hist
+            td, tv = (d1 - d0) / self._scale, v1 - v0
+            norm = math.hypot(td, tv)
+            td, tv = td / norm, tv / norm
+            b = self.border
+            b.constraint = -(td / self._scale) * self._tip_row
+            b.parameter_coefficient = tv / self.model.reference_volume
+            b.target = (target - self._s) + td * d1 / self._scale + tv * v1
+
+    def _solve(self, step: int):
+        if self.mode == "volume":
+            return self.solver.solve(step=step)
+        return self.solver.solve(step=step, border=self.border)  # deflection or arclength
+
+    def _switch_to_bordered(self, prev: StepRecord, rec: StepRecord) -> None:
+        """After the first volume step: continue in d (or the tip compression), with step limits
+        scaled by its rate of change per unit V/V0 there."""
+        dv = prev.volume_fraction - rec.volume_fraction
+        if self.control == "tip":
+            scale = (prev.tip_stretch - rec.tip_stretch) / dv
+        else:
+            scale = (rec.d - prev.d) / dv
+        self.mode = self.control
+        self._s = 0.0
+        self._hist = [(prev.d, prev.volume_fraction), (rec.d, rec.volume_fraction)]
+        self._scale = scale
+        self.step_size *= scale
+        self._prev_vec = None
+        if self.border is None:
+            self._setup_border()
+
+    @property
+    def _limits(self) -> tuple[float, float, float]:
+        """(max_step, min_step, locate_tolerance) in the current control variable."""
+        k = 1.0 if self.mode in ("volume", "arclength") else self._scale
+        return self.max_step * k, self.min_step * k, self.locate_tolerance * k
+
+    def state(self) -> dict:
+        """Continuation state for a checkpoint."""
+        return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
+                "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points,
+                "instabilities": self.instabilities, "s": getattr(self, "_s", 0.0),
+                "hist": getattr(self, "_hist", None),
+                "unstable_mode": list(self._unstable_mode) if self._unstable_mode else None}
+
+    def restore(self, state: dict) -> None:
+        self.mode = state["mode"]
+        self.step_size = state["step_size"]
+        self._scale = state["scale"]
+        self.limit_points = list(state.get("limit_points", []))
+        self.instabilities = list(state.get("instabilities", []))
+        self._s = state.get("s", 0.0)
+        self._hist = [tuple(h) for h in state["hist"]] if state.get("hist") else None
+        self._unstable_mode = tuple(state["unstable_mode"]) if state.get("unstable_mode") else None
+        self.model.v_target.Set(state["v_target"])
+        if self.mode in ("deflection", "tip", "arclength") and self.border is None:
+            self._setup_border()
+
+    # --- the loop -----------------------------------------------------------------------------
+    def run(self, start_fraction: float, start_step: int, *, prev: StepRecord | None = None,
+            on_step: Callable[[StepRecord], None] | None = None) -> StopInfo:
+        step = start_step
+        m = self.model
+        if prev is None:
+            prev = self.observe(step, start_fraction, 0)
+        if self.mode in ("deflection", "tip"):
+            self.border.target = -self._bordered_control()
+        backup = m.state.vec.CreateVector()
+        while True:
+            if step - start_step >= self.max_steps:
+                return StopInfo("max_steps", f"{self.max_steps} steps taken")
+            max_step, min_step, locate = self._limits
+            current = self._control(prev)
+            if self.mode == "volume":
+                target = max(current - self.step_size, self.final_volume)
+            else:
+                target = current + self.step_size
+            backup.data = m.state.vec
+            vt_backup = float(m.v_target.Get())
+            self._predict(current, target)
+            self._apply_control(target)
+            t = time.perf_counter()
+            try:
+                report = self._solve(step + 1)
+            except ConvergenceError as exc:
+                m.state.vec.data = backup
+                m.v_target.Set(vt_backup)
+                self.step_size *= 0.5
+                log.debug("cut back to %g: %s", self.step_size, exc)
+                if self.step_size < min_step and self.follow_unstable and self._jump_from != step:
+                    # at a bifurcation the tangent is singular and Newton stalls in small steps; a step
+                    # larger than the last accepted one lands on the branch beyond it
+                    self._jump_from = step
+                    self.step_size = 4 * self._last_step
+                    continue
+                if self.step_size < min_step:
+                    # Newton fails at ever smaller steps: report what the state looked like
+                    stop = self.check(prev, None)
+                    if stop is not None:
+                        return stop
+                    if self._eig_max > 0 and prev.min_eigenvalue < 0.1 * self._eig_max:
+                        where = self._mode_location
+                        return StopInfo("loss_of_stability", f"Newton stalls where the lowest eigenvalue "
+                                        f"of the constrained Hessian has fallen to {prev.min_eigenvalue:.3g} "
+                                        f"(from {self._eig_max:.3g}) mu/ell^2: the branch reaches a "
+                                        f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
+                                        f"{where[1]:.4g}) ell", where,
+                                        {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
+                    turn = self._turning_in_d(prev)
+                    if turn is not None:
+                        return turn
+                    return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
+                                    details={"last_volume_fraction": prev.volume_fraction,
+                                             "control": self.mode})
+                continue
+            fraction = target if self.mode == "volume" else float(m.v_target.Get()) / m.reference_volume
+            rec = self.observe(step + 1, fraction, report.iterations)
+            rec.wall_s = time.perf_counter() - t
+            stop = self.check(rec, prev)
+            events = EVENTS + (("target_reached",) if self.mode != "volume" else ())
+            if stop is not None and stop.reason in events and self.step_size > locate:
+                # an instability (or the target) was crossed within this step: go back and approach
+                # it in smaller steps, so that it is located to ``locate_tolerance``
+                m.state.vec.data = backup
+                m.v_target.Set(vt_backup)
+                self.step_size *= 0.25
+                # the smaller steps must see the instability too, not only every few steps
+                self._check_every_step = self._check_every_step or stop.reason == "loss_of_stability"
+                continue
+            self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
+            self._last_step = abs(target - current)
+            if self.mode == "arclength":
+                self._s = target
+                self._hist = [self._hist[1], (rec.d, rec.volume_fraction)]
+            step += 1
+            if self.mode != "volume" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
+                # V passed a minimum along the branch: under volume control the furrow would jump here
+                self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
+                                          "d_over_ell": prev.d, "kappa_ell": prev.kappa})
+                if not rec.min_eigenvalue < 0:
+                    # the step jumped over the zero crossing of the mode, which is unstable under
+                    # volume control from here on: look again, where a tip mode's eigenvalue goes
+                    rec.min_eigenvalue = self._lowest_eigenvalue(rec.kappa)
+            if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
+                rec = self._land_on_volume(rec, step) or rec
+            # beyond the minimum of V the furrow is unstable under volume control (the experiment)
+            rec.past_volume_minimum = bool(self.limit_points)
+            if on_step is not None:
+                on_step(rec)
+            if stop is not None:
+                return stop
+            if self.mode == "volume" and self.control in ("deflection", "tip", "arclength"):
+                self._switch_to_bordered(prev, rec)
+                max_step = self._limits[0]
+            elif self._slope0 is None and rec.d > prev.d:
+                self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
+            self._before = prev
+            if math.isfinite(rec.min_eigenvalue) and math.isfinite(rec.kappa):
+                self._kappa_checked = rec.kappa
+                if rec.min_eigenvalue < 0:
+                    self._unstable_mode = (rec.min_eigenvalue, rec.kappa)
+            prev = rec
+            if report.iterations <= 4:
+                self.step_size = min(self.step_size * 1.5, max_step)
+            elif report.iterations >= 8:
+                self.step_size *= 0.7
+
+    def _turning_in_d(self, prev: StepRecord) -> StopInfo | None:
+        """A maximum of d under deflection control: the tip compresses while d no longer grows.
+
+        Detected from the last two accepted steps: the tip stretch falls more than
+        ``TURNING_RATIO`` times faster per unit d than over the first deflection-controlled steps.
+        """
+        if self.mode != "deflection" or not self._slope0 or self._slope0 < 0 or self._before is None:
+            return None
+        dd = prev.d - self._before.d
+        dlam = self._before.tip_stretch - prev.tip_stretch
+        if not (dlam > 0 and dd < dlam / (TURNING_RATIO * self._slope0)):
+            return None
+        return StopInfo("limit_point", f"d reaches a maximum, d/ell = {prev.d:.6g} (V/V0 = "
+                        f"{prev.volume_fraction:.5g}, kappa*ell = {prev.kappa:.4g}, tip stretch "
+                        f"{prev.tip_stretch:.4f}): the tip sharpens at a fixed deflection, which "
+                        f"deflection control cannot follow; --control tip passes it",
+                        (0.0, self.model.domain.thickness),
+                        {"d_over_ell": prev.d, "volume_fraction": prev.volume_fraction,
+                         "kappa_ell": prev.kappa, "tip_stretch": prev.tip_stretch,
+                         "dlambda_dd": dlam / max(dd, 1e-300), "dlambda_dd_initial": self._slope0})
+
+    def _land_on_volume(self, rec: StepRecord, step: int) -> StepRecord | None:
+        """Finish a deflection-controlled run exactly on ``final_volume`` (one volume-controlled solve)."""
+        m = self.model
+        backup = m.state.vec.CreateVector()
+        backup.data = m.state.vec
+        vt = float(m.v_target.Get())
+        m.v_target.Set(self.final_volume * m.reference_volume)
+        try:
+            report = self.solver.solve(step=step)
+        except ConvergenceError:
+            m.state.vec.data = backup
+            m.v_target.Set(vt)
+            return None
+        return self.observe(step, self.final_volume, rec.newton_iterations + report.iterations)
+
+    def _predict(self, current: float, target: float) -> None:
+        """Secant predictor: extrapolate the last two converged states linearly in the control."""
+        if self._prev_vec is None or self._prev_load is None or self._prev_load == current:
+            return
+        w = (target - current) / (current - self._prev_load)
+        cur = self.model.state.vec.FV().NumPy()
+        cur += (cur - self._prev_vec) * w
+        if self.mode != "volume":
+            vt = float(self.model.v_target.Get())
+            self.model.v_target.Set(vt + (vt - self._prev_vt) * w)
+
+
+def _surface_fold(stretch: np.ndarray, half: int = 8) -> int | None:
+    """Index of a sample segment where the surface stretch collapses locally, or None."""
+    if stretch.min() < MIN_SURFACE_STRETCH:
+        return int(np.argmin(stretch))
+    from scipy.ndimage import median_filter
+
+    ref = median_filter(stretch, size=2 * half + 1, mode="nearest")
+    bad = np.nonzero(stretch < FOLD_RATIO * ref)[0]
+    return int(bad[np.argmin(stretch[bad])]) if bad.size else None
+
+
+def _element_center(mesh: ngs.Mesh, el) -> tuple[float, float]:
+    pts = np.array([mesh.vertices[v.nr].point for v in el.vertices])
+    return tuple(pts.mean(axis=0))

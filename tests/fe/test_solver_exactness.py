@@ -1,0 +1,135 @@
+"""Exactness of the discretisation: affine states to round-off, residual = derivative of the Lagrangian."""
+
+import math
+
+import netgen.occ as occ
+import ngsolve as ngs
+import numpy as np
+import pytest
+
+from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
+from crease.fe.materials import Gent, NeoHookean
+from crease.fe.energy import bulk_density
+from crease.scenarios.furrow.model import InclusionModel
+from crease.fe.newton import Newton
+
+
+def _block(geometry, material=NeoHookean()):
+    """Unit block [0.2, 1.2] x [0, 1] (off the axis for axisymmetry): left and right edges displaced
+    along X (free along Y), bottom on rollers, top traction-free."""
+    wp = occ.WorkPlane()
+    x0 = 0.2
+    wp.MoveTo(x0, 0).LineTo(x0 + 1, 0, "bottom").LineTo(x0 + 1, 1, "right").LineTo(x0, 1, "top").Close("left")
+    mesh = ngs.Mesh(occ.OCCGeometry(wp.Face(), dim=2).GenerateMesh(maxh=0.3))
+    vx = ngs.H1(mesh, order=2, dirichlet="left|right")
+    vy = ngs.H1(mesh, order=2, dirichlet="bottom")
+    X = ngs.FESpace([vx, vy, ngs.H1(mesh, order=1)])
+    a = ngs.BilinearForm(X, symmetric=True)
+    tr = X.TrialFunction()
+    a += ngs.Variation(bulk_density(geometry, material, tr[0], tr[1], tr[2]) * ngs.dx)
+    return mesh, a, ngs.GridFunction(X)
+
+
+def _exact(geometry, lam, material):
+    """sigma = 2 W'(I1) F F^T - p I; the traction-free top (sigma_yy = 0) fixes p."""
+    if geometry == "plane":
+        # x = lam X, y = Y / lam: isochoric; p = 2 W'(I1) / lam^2 (mu / lam^2 neo-Hookean)
+        i1 = lam**2 + lam**-2 + 1
+        return (lam - 1) * ngs.x, (1 / lam - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**2
+    # r = lam R, z = Z / lam^2 (radial = hoop = lam): isochoric, sigma_rr = sigma_tt; p = 2 W' / lam^4
+    i1 = 2 * lam**2 + lam**-4
+    return (lam - 1) * ngs.x, (1 / lam**2 - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**4
+
+
+@pytest.mark.parametrize("geometry", ["plane", "axisym"])
+@pytest.mark.parametrize("stretch", [0.7, 1.3])
+@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=3.0)], ids=["neo-hookean", "gent"])
+def test_homogeneous_stretch_is_reproduced_to_round_off(geometry, stretch, material):
+    # Gent J_m = 3: at the axisymmetric stretch 0.7, I1 - 3 = 2.1 is 70 % of the way to locking, so the
+    # secant modulus 2 W'(I1) is 3.4 mu and the test sees the stiffening
+    mesh, a, gf = _block(geometry, material)
+    solver = Newton(a, gf)
+    # ramp the boundary stretch; each increment of the Dirichlet data is lifted into the interior
+    # (u_x extended affinely; u_y and p are left to Newton)
+    for lam in np.linspace(1, stretch, 5)[1:]:
+        uxe, uye, pe = _exact(geometry, lam, material)
+        gf.components[0].Set(uxe)
+        solver.solve()
+    err = lambda f, e: math.sqrt(ngs.Integrate((f - e) ** 2, mesh))  # noqa: E731
+    assert err(gf.components[0], uxe) < 1e-11
+    assert err(gf.components[1], uye) < 1e-11
+    assert err(gf.components[2], pe) < 1e-10
+
+
+def _small_inclusion_model(geometry, surface_tension=0.0):
+    dom = InclusionDomain(radius=0.8, center_height=0.0, half_width=3.0)
+    mesh = inclusion_mesh(dom, tip_size=0.05, surface_size=0.1, max_size=0.5)
+    return InclusionModel(mesh=mesh, domain=dom, geometry=geometry, surface_tension=surface_tension)
+
+
+@pytest.mark.parametrize("geometry", ["plane", "axisym"])
+def test_residual_is_the_derivative_of_the_lagrangian(geometry, rng):
+    """Central differences of L along random directions match R . delta (py-pde style self-check),
+    and those of R match the automatic tangent."""
+    m = _small_inclusion_model(geometry, surface_tension=0.05)
+    vec = m.state.vec
+    free = np.array(list(m.space.FreeDofs()), dtype=bool)
+    base = rng.normal(scale=0.02, size=vec.size) * free
+    vec.FV().NumPy()[:] = base
+    res = vec.CreateVector()
+    m.lagrangian.Apply(vec, res)
+    m.lagrangian.AssembleLinearization(vec)
+    r0 = res.FV().NumPy().copy()
+    K = m.lagrangian.mat
+    for _ in range(3):
+        delta = rng.normal(size=vec.size) * free
+        h = 1e-5
+        vals = []
+        for s in (h, -h):
+            vec.FV().NumPy()[:] = base + s * delta
+            vals.append(m.lagrangian.Energy(vec))
+        fd = (vals[0] - vals[1]) / (2 * h)
+        assert fd == pytest.approx(r0 @ delta, rel=1e-7)
+        # tangent: (R(x + h d) - R(x - h d)) / 2h = K d
+        rs = []
+        for s in (h, -h):
+            vec.FV().NumPy()[:] = base + s * delta
+            m.lagrangian.Apply(vec, res)
+            rs.append(res.FV().NumPy().copy())
+        dvec = vec.CreateVector()
+        dvec.FV().NumPy()[:] = delta
+        kd = (K * dvec).Evaluate().FV().NumPy()
+        fd_r = (rs[0] - rs[1]) / (2 * h)
+        assert np.linalg.norm(fd_r - kd) <= 1e-6 * np.linalg.norm(kd)
+        vec.FV().NumPy()[:] = base
+
+
+@pytest.mark.parametrize("geometry", ["plane", "axisym"])
+def test_reference_volume_and_zero_pressure_at_rest(geometry):
+    m = _small_inclusion_model(geometry)
+    assert m.volume() == pytest.approx(m.reference_volume, rel=1e-6)
+    Newton(m.lagrangian, m.state).solve()
+    assert abs(m.inclusion_pressure) < 1e-10
+    assert m.energy() == pytest.approx(0.0, abs=1e-12)
+
+
+def test_surface_layer_mesh_keeps_the_boundaries_and_its_element_size():
+    """The isotropic surface layer (``surface_layer``) is glued in: the named boundaries are those of
+    the plain mesh, and the elements are ``surface_size`` through the layer's whole depth."""
+    dom = InclusionDomain(radius=0.8, center_height=0.0, half_width=3.0)
+    plain = inclusion_mesh(dom, tip_size=0.01, surface_size=0.02, refine_width=0.4)
+    layered = inclusion_mesh(dom, tip_size=0.01, surface_size=0.02, refine_width=0.4, surface_layer=0.06)
+    for name in ("top", "axis", "wall", "bottom", "inclusion"):
+        lengths = [ngs.Integrate(1.0, m, definedon=m.Boundaries(name)) for m in (plain, layered)]
+        assert lengths[1] == pytest.approx(lengths[0], rel=1e-12)
+    # elements whose centroid lies in the lower half of the layer, away from the tip grading
+    P = np.array([v.point for v in layered.vertices])
+    h = dom.thickness
+    sizes = []
+    for el in layered.Elements(ngs.VOL):
+        q = P[[v.nr for v in el.vertices]]
+        c = q.mean(axis=0)
+        if 0.1 < c[0] < 0.3 and h - 0.06 < c[1] < h - 0.03:
+            sizes.append(max(np.linalg.norm(q[i] - q[j]) for i, j in ((0, 1), (1, 2), (2, 0))))
+    assert len(sizes) > 20
+    assert max(sizes) < 1.5 * 0.02  # without the layer they grow with depth at netgen's grading

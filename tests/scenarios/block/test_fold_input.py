@@ -1,0 +1,30 @@
+"""``crease fold``: bad input is a one-line error and leaves no complete-looking run directory."""
+
+import subprocess
+import sys
+
+import pytest
+
+CREASE = [sys.executable, "-m", "crease"]
+
+
+@pytest.mark.parametrize("args, name", [
+    (["--stretch", "1.5"], "--stretch"),
+    (["--stretch", "0"], "--stretch"),
+    (["--stretch", "-0.2"], "--stretch"),
+    (["--fold-length", "0"], "--fold-length"),
+    (["--fold-length", "-1e-3"], "--fold-length"),
+    (["--fold-length", "0.2"], "--fold-length"),
+    (["--stretch-range", "0.7", "1.2", "5"], "--stretch-range"),
+    (["--stretch", "0.6", "--fold-length", "0.01"], "--fold-length"),
+    # no equilibrium crease exists above the stretch lambda_0 = 0.6474 at which it vanishes
+    (["--stretch", "0.66"], "lambda_0"),
+    (["--stretch-range", "0.63", "0.65", "3"], "lambda_0"),
+])
+def test_bad_input_is_one_line_error(tmp_path, args, name):
+    out = tmp_path / "run"
+    proc = subprocess.run(CREASE + ["fold", "--out", str(out)] + args, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], proc.stderr
+    assert not (out / "summary.json").exists()

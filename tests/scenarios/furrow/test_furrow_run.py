@@ -1,0 +1,159 @@
+"""The furrow job end to end: run directory, bad input, checkpoint and resume."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from scipy.integrate import cumulative_simpson
+
+from crease.scenarios.furrow.config import FurrowConfig
+from crease.errors import ConfigError
+from crease.scenarios.furrow.job import run_furrow
+from crease.io import read_dataset, read_run
+
+CREASE = [sys.executable, "-m", "crease"]
+# a coarse plane-strain run of a few seconds
+COARSE = dict(geometry="plane", tip_size=0.01, surface_size=0.05, final_volume=0.85, max_step=0.02)
+
+
+def _coarse_cli(out):
+    return CREASE + ["furrow", "--preset", "fig2-plane", "--tip-size", "0.01", "--surface-size", "0.05",
+                     "--final-volume", "0.85", "--max-step", "0.02", "--no-progress", "--out", str(out)]
+
+
+@pytest.fixture(scope="module")
+def coarse_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("coarse")
+    return run_furrow(FurrowConfig.from_preset("fig2-plane", **COARSE), out, progress=False)
+
+
+def test_run_directory_is_complete_and_round_trips(coarse_run):
+    res = coarse_run
+    cfg, ds, summary = read_run(res.path)
+    assert summary["stop_reason"] == "target_reached"
+    assert cfg["radius"] == 2.1 and cfg["geometry"] == "plane"
+    for var, unit in [("d", "m"), ("kappa", "1/m"), ("pressure", "Pa"), ("volume", "m^2"),
+                      ("energy", "J/m"), ("newton_iterations", "1")]:
+        assert ds[var].attrs["units"] == unit
+    np.testing.assert_array_equal(ds["d"].values, res.branch["d"].values)
+    # the volume written is the whole inclusion: a half-disk of radius R on the bottom at step 0
+    R = 2.1e-3
+    assert ds["volume"].values[0] == pytest.approx(np.pi * R**2 / 2, rel=1e-6)
+    assert ds["volume_fraction"].values[-1] == pytest.approx(0.85)
+    # deflation pulls the surface in (d > 0) and sucks on the inclusion (P < 0), monotonically
+    assert np.all(np.diff(ds["d"].values) > 0) and np.all(np.diff(ds["pressure"].values) < 0)
+    # energy balance along the path: dE = P dV (work of the inclusion pressure), integrated with
+    # Simpson's rule (the trapezoidal rule is off by 0.4 % here: P(V) is visibly curved)
+    E, P, V = ds["energy"].values, ds["pressure"].values, ds["volume"].values
+    work = cumulative_simpson(P[::-1], x=V[::-1], initial=0.0)[::-1]
+    work = work - work[0]  # = int_V0^V P dV
+    assert E[0] == pytest.approx(0.0, abs=1e-15)
+    np.testing.assert_allclose(E[2:], work[2:], rtol=2e-4)
+    assert summary["mesh"]["dofs"] > 0 and summary["timing"]["wall_s"] > 0
+    assert "ngsolve" in summary["versions"]
+    assert (res.path / "figures" / "curvature.png").stat().st_size > 0
+    assert (res.path / "figures" / "profiles.png").stat().st_size > 0
+    assert (res.path / "figures" / "tip_stretch.png").stat().st_size > 0
+    # the surface at the tip is compressed more and more as the inclusion deflates
+    assert ds["tip_stretch"].attrs["units"] == "1" and np.all(np.diff(ds["tip_stretch"].values) < 0)
+    assert any(p.suffix == ".vtu" for p in (res.path / "fields").iterdir())
+    assert not (res.path / "checkpoint").exists()
+
+
+def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
+    """Prescribing the surface stretch next to the tip instead of d gives the same equilibria."""
+    from scipy.interpolate import CubicSpline
+
+    tip = run_furrow(FurrowConfig.from_preset("fig2-plane", control="tip", **COARSE), tmp_path / "tip",
+                     progress=False)
+    assert tip.summary["control"] == "tip" and tip.summary["stop_reason"] == "target_reached"
+    ref, ds = coarse_run.branch, tip.branch
+    assert ds.sizes["step"] > 5 and ds["volume_fraction"].values[-1] == pytest.approx(0.85)
+    v_ref = ref["volume_fraction"].values[1:][::-1]  # increasing, for the spline; step 0 has no kappa
+    inner = (ds["volume_fraction"].values > v_ref[0]) & (ds["volume_fraction"].values < v_ref[-1])
+    assert np.count_nonzero(inner) > 5
+    # measured: relative differences 3e-11 (d), 4e-7 (kappa, the spline's error), 2e-10 (P), 5e-11
+    for name in ("d", "kappa", "pressure", "tip_stretch"):
+        spline = CubicSpline(v_ref, ref[name].values[1:][::-1])
+        np.testing.assert_allclose(ds[name].values[inner], spline(ds["volume_fraction"].values[inner]),
+                                   rtol=1e-5, err_msg=name)
+
+
+@pytest.mark.parametrize("args, name", [
+    (["--radius", "-1"], "--radius"),
+    (["--gap", "20"], "--gap"),
+    (["--final-volume", "1.5"], "--final-volume"),
+    (["--final-volume", "0"], "--final-volume"),
+    (["--tip-size", "0"], "--tip-size"),
+    (["--control", "volume"], "--control"),
+])
+def test_bad_input_is_one_line_error(tmp_path, args, name):
+    out = tmp_path / "run"
+    proc = subprocess.run(CREASE + ["furrow", "--out", str(out)] + args, capture_output=True, text=True)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], proc.stderr
+    assert not (out / "summary.json").exists()
+
+
+def test_unwritable_out_is_one_line_error(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    proc = subprocess.run(CREASE + ["furrow", "--out", str(blocker / "run")], capture_output=True, text=True)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--out" in lines[0], proc.stderr
+
+
+def test_config_errors_name_the_parameter():
+    with pytest.raises(ConfigError, match="--half-width"):
+        FurrowConfig.from_preset("fig2", half_width=2.0)
+    with pytest.raises(ConfigError, match="--preset"):
+        FurrowConfig.from_preset("nope")
+
+
+def test_interrupted_run_resumes_from_its_checkpoint(tmp_path, coarse_run):
+    out = tmp_path / "run"
+    cfg = FurrowConfig.from_preset("fig2-plane", **COARSE)
+
+    def interrupt(rec):
+        if rec.step == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_furrow(cfg, out, progress=False, on_step=interrupt)
+    assert not (out / "summary.json").exists()  # an unfinished run does not look complete
+    assert json.loads((out / "checkpoint" / "meta.json").read_text())["step"] == 3
+    res = run_furrow(cfg, out, progress=False)
+    assert res.summary["resumed_from_step"] == 3
+    ref = coarse_run.branch
+    assert list(res.branch["step"].values) == list(ref["step"].values)
+    np.testing.assert_allclose(res.branch["d"].values, ref["d"].values, rtol=1e-8)
+    np.testing.assert_allclose(res.branch["pressure"].values, ref["pressure"].values, rtol=1e-8)
+
+
+def test_killed_process_resumes(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(_coarse_cli(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    meta = out / "checkpoint" / "meta.json"
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if meta.exists() and json.loads(meta.read_text())["step"] >= 2:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "run finished before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = json.loads(meta.read_text())["step"]
+    assert not (out / "summary.json").exists()
+    done = subprocess.run(_coarse_cli(out), capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["resumed_from_step"] == killed_at
+    ds = read_dataset(out / "branch.nc")
+    assert np.all(np.diff(ds["step"].values) == 1) and ds["step"].values[0] == 0
