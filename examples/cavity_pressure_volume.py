@@ -9,7 +9,7 @@ import os
 
 import numpy as np
 
-from crease.scenarios.furrow.deflation import Deflation
+from crease.scenarios.furrow.branch import FurrowBranch
 from crease.scenarios.furrow.exact import cavity_pressure
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
 from crease.scenarios.furrow.model import InclusionModel
@@ -20,7 +20,7 @@ domain = InclusionDomain(radius=0.05, center_height=1.0, half_width=2.0)
 for geometry in ("plane", "axisym"):
     mesh = inclusion_mesh(domain, tip_size=0.05, surface_size=0.1, inclusion_size=0.004 if coarse else 0.001)
     model = InclusionModel(mesh=mesh, domain=domain, geometry=geometry)
-    run = Deflation(model, final_volume=0.5, max_curvature=1e9, initial_step=0.1, max_step=0.1,
+    run = FurrowBranch(model, final_volume=0.5, max_curvature=1e9, initial_step=0.1, max_step=0.1,
                     min_step=1e-4, max_steps=50)
     steps = []
     run.run(1.0, 0, prev=run.observe(0, 1.0, 0), on_step=steps.append)

@@ -20,3 +20,7 @@ class ConvergenceError(CreaseError, RuntimeError):
 
 class ImageError(CreaseError, ValueError):
     """An image cannot be read or analysed; the message names the file and frame."""
+
+
+class WriteError(CreaseError, OSError):
+    """A result file could not be written (full disk, file-size limit, permissions); names the file."""

@@ -21,7 +21,7 @@ import numpy as np
 import tomli_w
 import xarray as xr
 
-from crease.errors import ConfigError
+from crease.errors import ConfigError, WriteError
 
 SUMMARY = "summary.json"
 CONFIG = "config.toml"
@@ -29,17 +29,47 @@ BRANCH = "branch.nc"
 CHECKPOINT = "checkpoint"
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+#: permissions of the files written: what the user's umask gives a new file (mkstemp's are 0600)
+FILE_MODE = 0o666 & ~_umask()
+
+
 def _atomic_write(path: Path, write) -> None:
-    """Call ``write(tmp_path)`` and move the result onto ``path`` in one step."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    """Call ``write(tmp_path)`` and move the result onto ``path`` in one step.
+
+    The file gets the user's umask; a failed write (full disk, file-size limit) raises ``WriteError``
+    naming the file, and leaves the old ``path`` (if any) untouched."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.close(fd)
+    except OSError as exc:
+        raise WriteError(f"cannot write {path} ({exc.strerror or exc})") from None
     try:
         write(Path(tmp))
+        os.chmod(tmp, FILE_MODE)
         os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise WriteError(f"cannot write {path} ({exc.strerror or exc})") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def write_atomic(path: Path, write) -> None:
+    """Call ``write(tmp_path)`` and move the file onto ``path`` (atomic, the user's umask)."""
+    _atomic_write(Path(path), write)
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    _atomic_write(Path(path), lambda p: p.write_text(text))
 
 
 def write_npz_atomic(path: Path, **arrays) -> None:
@@ -52,13 +82,14 @@ def write_npz_atomic(path: Path, **arrays) -> None:
     _atomic_write(Path(path), write)
 
 
-def _jsonable(obj: Any) -> Any:
+def jsonable(obj: Any) -> Any:
+    """``obj`` with numpy types, tuples and paths made JSON types (NaN and inf become None)."""
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
+        return jsonable(obj.tolist())
     if isinstance(obj, (np.floating, float)):
         v = float(obj)
         return v if np.isfinite(v) else None
@@ -73,24 +104,74 @@ def _jsonable(obj: Any) -> Any:
 
 def write_json_atomic(path: Path, obj: dict) -> None:
     """Write ``obj`` as indented JSON (NaN and inf become null)."""
-    text = json.dumps(_jsonable(obj), indent=2, sort_keys=False) + "\n"
+    text = json.dumps(jsonable(obj), indent=2, sort_keys=False) + "\n"
     _atomic_write(Path(path), lambda p: p.write_text(text))
 
 
-def write_toml_atomic(path: Path, obj: dict) -> None:
-    """Write ``obj`` as TOML (None values are dropped: TOML has no null)."""
+def toml_text(obj: dict) -> str:
+    """``obj`` as TOML text (None values are dropped: TOML has no null)."""
 
     def clean(o):
         if isinstance(o, dict):
             return {k: clean(v) for k, v in o.items() if v is not None}
-        return _jsonable(o)
+        return jsonable(o)
 
-    _atomic_write(Path(path), lambda p: p.write_bytes(tomli_w.dumps(clean(obj)).encode()))
+    return tomli_w.dumps(clean(obj))
+
+
+def write_toml_atomic(path: Path, obj: dict) -> None:
+    """Write ``obj`` as TOML (None values are dropped: TOML has no null)."""
+    text = toml_text(obj)
+    _atomic_write(Path(path), lambda p: p.write_bytes(text.encode()))
 
 
 def write_dataset_atomic(path: Path, ds: xr.Dataset) -> None:
     """Write an xarray dataset to NetCDF4 (h5netcdf engine)."""
     _atomic_write(Path(path), lambda p: ds.to_netcdf(p, engine="h5netcdf"))
+
+
+CF_CONVENTIONS = "CF-1.10"
+
+
+def branch_dataset(kind: str, steps, variables: dict[str, tuple], *, flags: dict[str, tuple] | None = None,
+                   parameters: dict[str, tuple] | None = None, attrs: dict[str, Any] | None = None,
+                   step_name: str = "step number along the branch") -> xr.Dataset:
+    """The ``branch.nc`` dataset of any scenario, with CF attributes.
+
+    ``variables``: ``{name: (values, units, long_name)}`` (values of dims ``("step",)``, or a tuple
+    ``(dims, values)`` for profiles along another dimension); ``flags``: ``{name: (values, meaning)}``
+    0/1 flags, stored as int8 with ``flag_values``/``flag_meanings``; ``parameters``: ``{name: (value,
+    units, long_name)}`` global parameters, written as attributes ``name`` and ``name_units`` (and
+    described in ``parameters_description``); ``attrs``: other global attributes (strings)."""
+    import crease
+
+    data: dict[str, Any] = {}
+    for name, (values, units, long_name) in variables.items():
+        dims, vals = values if isinstance(values, tuple) else (("step",), values)
+        data[name] = (dims, np.asarray(vals, dtype=float), {"units": units, "long_name": long_name})
+    for name, (values, meaning) in (flags or {}).items():
+        data[name] = (("step",), np.asarray(np.nan_to_num(np.asarray(values, dtype=float)) != 0, dtype=np.int8),
+                      {"units": "1", "long_name": meaning, "flag_values": np.array([0, 1], dtype=np.int8),
+                       "flag_meanings": "false true"})
+    ds = xr.Dataset(data, coords={"step": ("step", np.asarray(steps, dtype=int),
+                                           {"long_name": step_name, "units": "1"})})
+    for dim in ds.dims:
+        if dim != "step" and dim not in ds.coords:
+            ds = ds.assign_coords({dim: (dim, np.arange(ds.sizes[dim]), {"long_name": f"index along {dim}",
+                                                                          "units": "1"})})
+    glob = {"Conventions": CF_CONVENTIONS, "title": f"crease {kind} branch", "kind": kind,
+            "source": f"crease {crease.__version__}", "references": "Karpitschka, Eggers, Pandey & "
+            "Snoeijer, Cusp-shaped elastic creases and furrows, Phys. Rev. Lett. (2017)"}
+    described = []
+    for name, (value, units, long_name) in (parameters or {}).items():
+        glob[name] = value
+        glob[f"{name}_units"] = units
+        described.append(f"{name}: {long_name} [{units}]")
+    if described:
+        glob["parameters_description"] = "; ".join(described)
+    glob.update({k: v for k, v in (attrs or {}).items() if v is not None})
+    ds.attrs.update(glob)
+    return ds
 
 
 def read_dataset(path: Path) -> xr.Dataset:
@@ -126,15 +207,8 @@ class RunDirectory:
         A finished run (one with ``summary.json``) is moved aside only if ``resume`` is False; with
         ``resume`` an unfinished run keeps its checkpoint so the job continues where it stopped.
         """
-        p = Path(path)
-        try:
-            p.mkdir(parents=True, exist_ok=True)
-            probe = p / ".write-probe"
-            probe.write_text("")
-            probe.unlink()
-        except OSError as exc:
-            raise ConfigError(f"--out: cannot write to run directory '{p}' ({exc.strerror})") from None
-        rd = cls(p)
+        rd = cls(Path(path))
+        rd.check_writable()
         if rd.is_complete():
             # A new job in a finished directory starts afresh: the old summary must not describe it.
             rd.summary.unlink()
@@ -143,6 +217,16 @@ class RunDirectory:
         elif not resume and rd.checkpoint.exists():
             shutil.rmtree(rd.checkpoint)
         return rd
+
+    def check_writable(self) -> None:
+        """Create the directory and try a file in it; a one-line ``ConfigError`` naming --out if not."""
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            probe = self.path / ".write-probe"
+            probe.write_text("")
+            probe.unlink()
+        except OSError as exc:
+            raise ConfigError(f"--out: cannot write to run directory '{self.path}' ({exc.strerror})") from None
 
     @property
     def config(self) -> Path:

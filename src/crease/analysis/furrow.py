@@ -10,7 +10,7 @@ reported in units of the inclusion gap ``ell`` (``ds.attrs["ell"]``, metres in t
   ``y kappa^(1/2) = Phi(x kappa^(3/4); a)`` with one common opening parameter ``a``
   (:func:`similarity_fit`);
 - fold length, paper eq. (2): ``L = c sqrt(ell (d - d0))`` on the creased steps
-  (:func:`fold_length_fit`);
+  (:func:`fold_length_vs_deflection_fit`);
 - tip-stretch law (beyond the paper, ``docs/furrow.md``): ``(kappa ell)^(-1/2) = c (lambda_tip -
   lambda_*)``, the tip curvature against the stretch of the surface at the tip, and what it implies
   at the Biot stretch of that surface (:func:`tip_stretch_fit`; simulations, which know ``lambda_tip``).
@@ -485,7 +485,7 @@ def similarity_fit(ds: xr.Dataset, *, n_profiles: int = 8, xi_max: float = XI_MA
 # --------------------------------------------------------------------------------------------------
 
 
-def fold_length_fit(ds: xr.Dataset) -> dict[str, Any] | None:
+def fold_length_vs_deflection_fit(ds: xr.Dataset) -> dict[str, Any] | None:
     """Fit ``L = c sqrt(ell (d - d0))``, paper eq. (2), on the creased steps (``fold_length > 0``).
 
     Unconverged steps (variable ``converged``) are skipped. Lengths in units of ``ell``, so ``c`` is
@@ -621,13 +621,13 @@ def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     -------
     dict
         ``{"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}``, plus
-        ``"fold_length": fold_length_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS``
+        ``"fold_length": fold_length_vs_deflection_fit(ds)`` when the branch has at least ``MIN_FIT_POINTS``
         creased steps, ``"tip_stretch": tip_stretch_fit(ds)`` when it records the tip stretch and
         ``"beyond_volume_minimum": beyond_volume_minimum_fit(ds)`` when it was followed past a
         minimum of V.
     """
     out: dict[str, Any] = {"curvature": curvature_fits(ds), "similarity": similarity_fit(ds)}
-    for name, fit in (("fold_length", fold_length_fit(ds)), ("tip_stretch", tip_stretch_fit(ds)),
+    for name, fit in (("fold_length", fold_length_vs_deflection_fit(ds)), ("tip_stretch", tip_stretch_fit(ds)),
                       ("beyond_volume_minimum", beyond_volume_minimum_fit(ds))):
         if fit is not None:
             out[name] = fit

@@ -1,23 +1,82 @@
-"""The `crease` command: thin, it parses options, calls the library and reports.
+"""The ``crease`` command: thin, it parses options, calls the library and reports.
 
-Sub-commands live beside the code they drive (``crease.theory.cli``, ``crease.experiment.cli``) and are
-registered here.
+Simulation commands take their options from the scenario's config dataclass (``crease.params``);
+``crease run DIR/config.toml`` repeats any run from the configuration it wrote.
 """
 
 from __future__ import annotations
 
 import importlib
+import tomllib
+from pathlib import Path
+from typing import Optional
 
 import typer
+
+import crease
+from crease.cli.common import job_options, reporting
+from crease.errors import ConfigError
 
 app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True)
 
 
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"crease {crease.__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def _root() -> None:
+def _root(version: Optional[bool] = typer.Option(None, "--version", callback=_version, is_eager=True,
+                                                 help="Print the version and exit.")) -> None:
     """Elastic creases and furrows (Karpitschka, Eggers, Pandey & Snoeijer, PRL 2017)."""
 
-# (module, attribute, sub-command name); a missing module is skipped so that partial installs still run.
+
+#: kind (as written in config.toml) -> (config class, module with ``run(cfg, out=..., ...)``)
+SCENARIOS = {
+    "furrow": ("crease.scenarios.furrow.config:FurrowConfig", "crease.cli.furrow"),
+    "fold": ("crease.scenarios.block.config:CreaseConfig", "crease.cli.fold"),
+}
+
+
+def _load(ref: str):
+    module, _, attr = ref.partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def run_config(config: Path = typer.Argument(..., help="A run's config.toml (or a TOML file like it)."),
+               **options) -> None:
+    """Run the scenario a config.toml describes (its ``kind``), into --out (default: its own directory)."""
+    with reporting():
+        try:
+            values = tomllib.loads(config.read_text())
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise ConfigError(f"CONFIG: cannot read '{config}' ({exc})") from None
+        kind = values.pop("kind", None)
+        if kind not in SCENARIOS:
+            raise ConfigError(f"CONFIG: 'kind' must be one of {', '.join(SCENARIOS)} (got {kind!r})")
+        cls_ref, module = SCENARIOS[kind]
+        cfg = _load(cls_ref).from_dict(values)
+        out = options.pop("out")
+        out = config.parent if out is None else out
+        importlib.import_module(module).run(cfg, out=out, **options)
+
+
+def _register() -> None:
+    import inspect
+
+    sig = inspect.signature(run_config)
+    extra = job_options("")
+    extra[0] = extra[0].replace(default=typer.Option(None, "--out", help="Run directory (default: the "
+                                                     "directory of CONFIG, which then resumes or reports done)."))
+    params = [sig.parameters["config"], *extra]
+    run_config.__signature__ = inspect.Signature(params)
+    app.command("run")(run_config)
+
+
+_register()
+
+# (module, attribute, sub-command name)
 _SUBAPPS = [
     ("crease.cli.furrow", "app", None),
     ("crease.cli.fold", "app", None),
@@ -27,12 +86,7 @@ _SUBAPPS = [
 ]
 
 for _module, _attr, _name in _SUBAPPS:
-    try:
-        _sub = getattr(importlib.import_module(_module), _attr)
-    except ModuleNotFoundError as exc:  # pragma: no cover - only while a part is being built
-        if exc.name != _module:
-            raise
-        continue
+    _sub = getattr(importlib.import_module(_module), _attr)
     if _name is None:
         for _cmd in _sub.registered_commands:
             app.registered_commands.append(_cmd)
@@ -41,8 +95,4 @@ for _module, _attr, _name in _SUBAPPS:
 
 
 def main() -> None:  # pragma: no cover
-    app()
-
-
-if __name__ == "__main__":  # pragma: no cover
     app()

@@ -1,8 +1,9 @@
 """Paper Fig. 4 from a saved ``crease fold`` run: the deformed block near the crease coloured by the solid
 pressure (reference state inset), and the log-log profile above C with the 2/3 law (traction inset).
 
-Reads only the run directory: ``branch.nc`` (profile, traction; the last step) and
-``fields/crease_mesh.npz`` (deformed mesh and pressure).
+Reads only the run directory: ``branch.nc`` (profile, traction; the last step) and the last field
+snapshot of ``fields/crease.pvd`` (deformed mesh and pressure), both converted to the units of the
+computation (H, mu; ``crease.analysis.block.block_units``).
 """
 
 from __future__ import annotations
@@ -12,21 +13,33 @@ from pathlib import Path
 import numpy as np
 
 from crease import io
+from crease.analysis.block import block_units, cusp_fits, fold_length_vs_stretch_fit
+from crease.plots.style import new_figure, panel_title, save
+
+
+def last_snapshot(run: Path, H: float, mu: float) -> dict:
+    """Reference and deformed vertex positions, triangles and solid pressure of the last ``.vtu`` of
+    ``fields/crease.pvd``, in H and mu."""
+    import xml.etree.ElementTree as ET
+
+    import meshio
+
+    fields = run / "fields"
+    files = [d.get("file") for d in ET.parse(fields / "crease.pvd").getroot().iter("DataSet")]
+    m = meshio.read(fields / sorted(files)[-1])
+    X, u = m.points[:, :2] / H, m.point_data["displacement"][:, :2] / H
+    return {"X": X[:, 0], "Y": X[:, 1], "x": X[:, 0] + u[:, 0], "y": X[:, 1] + u[:, 1],
+            "triangles": m.cells_dict["triangle"], "pressure": m.point_data["pressure"] / mu}
 
 
 def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     """Write ``figures/crease.png`` of the run directory ``run`` (or ``out``); returns the path."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import matplotlib.tri as mtri
 
-    from crease.scenarios.block.job import cusp_fits
-
     run = Path(run)
-    ds = io.read_dataset(run / "branch.nc").isel(step=-1)
-    mesh = np.load(run / "fields" / "crease_mesh.npz")
+    saved = io.read_dataset(run / "branch.nc")
+    ds = block_units(saved).isel(step=-1)
+    mesh = last_snapshot(run, float(saved.attrs["H"]), float(saved.attrs["mu"]))
     L = float(ds.fold_length)
     y_t = float(ds.y_T)
     px, py = ds.profile_x.values, ds.profile_y.values
@@ -34,7 +47,8 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ok_p, ok_t = np.isfinite(px) & np.isfinite(py), np.isfinite(s) & np.isfinite(t)
     fits = cusp_fits(ds)
 
-    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig = new_figure((10, 4.5))
+    ax_a, ax_b = fig.subplots(1, 2)
     # (a) deformed state near the crease, both halves (mirror), coloured by p
     x, y, tri, p = mesh["x"], mesh["y"], mesh["triangles"], mesh["pressure"]
     win = 2.5 * L
@@ -48,7 +62,7 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ax_a.set_aspect("equal")
     ax_a.set_xlabel("x / H")
     ax_a.set_ylabel("y / H")
-    ax_a.set_title(f"(a) lambda = {float(ds.stretch):.4f}, L = {L:.3g} H")
+    panel_title(ax_a, "a", f"lambda = {float(ds.stretch):.4f}, L = {L:.3g} H")
     fig.colorbar(im, ax=ax_a, label="solid pressure p / mu")
     ins = ax_a.inset_axes([0.02, 0.62, 0.34, 0.36])
     X, Y = mesh["X"], mesh["Y"]
@@ -71,7 +85,7 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
                 label=f"fit n = {c['exponent']:.4f} over {c['decades']:.1f} decades")
     ax_b.set_xlabel("x / H (from C)")
     ax_b.set_ylabel("y / H (from C)")
-    ax_b.set_title("(b) cusp above C, y ~ (a x)^(2/3)")
+    panel_title(ax_b, "b", "cusp above C, y ~ (a x)^(2/3)")
     ax_b.legend(loc="lower right", fontsize=8)
     tr_ = fits["traction"]
     ins2 = ax_b.inset_axes([0.1, 0.58, 0.36, 0.36])
@@ -81,7 +95,7 @@ def crease_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ins2.loglog(sf, tr_["prefactor"] * sf ** tr_["exponent"], "r-")
     ins2.set_title(f"traction, m = {tr_['exponent']:.3f}", fontsize=7)
     ins2.tick_params(labelsize=6)
-    return _save(fig, Path(out) if out is not None else run / "figures" / "crease.png")
+    return save(fig, Path(out) if out is not None else run / "figures" / "crease.png")
 
 
 def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
@@ -90,18 +104,14 @@ def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
     lambda_0), (b) the energy difference ``-Delta E`` against L, log-log, with the slope-4 guide of the
     Landau picture (docs/crease.md). Reads ``branch.nc``; the fit (4 steps or more) is made again from
     it, as ``fits.fold_length`` of the summary was."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from crease.scenarios.block.job import fold_length_fit
+    from matplotlib.ticker import MaxNLocator
 
     run = Path(run)
-    ds = io.read_dataset(run / "branch.nc")
+    ds = block_units(io.read_dataset(run / "branch.nc"))
     lam, L, dE = ds.stretch.values, ds.fold_length.values, ds.energy_difference.values
-    fit = fold_length_fit(lam, L) if lam.size >= 4 else None
-    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10, 4.2))
+    fit = fold_length_vs_stretch_fit(lam, L) if lam.size >= 4 else None
+    fig = new_figure((10, 4.2))
+    ax_a, ax_b = fig.subplots(1, 2)
     ax_a.plot(lam, L, "o", label="equilibrium creases")
     ins = ax_a.inset_axes([0.1, 0.12, 0.4, 0.38])
     ins.plot(lam, L**2, "o", ms=3)
@@ -112,11 +122,11 @@ def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
         ins.plot(lf, Lf**2, "r-")
     ins.set_title("L^2", fontsize=7)
     ins.tick_params(labelsize=6)
-    ins.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+    ins.xaxis.set_major_locator(MaxNLocator(3))
     ax_a.set_xlabel("compression lambda")
     ax_a.set_ylabel("fold length L / H")
     ax_a.legend(loc="upper right", fontsize=8)
-    ax_a.set_title("(a) fold length along the crease branch")
+    panel_title(ax_a, "a", "fold length along the crease branch")
     neg = dE < 0
     ax_b.loglog(L[neg], -dE[neg], "o", label="-Delta E (creased - uncreased)")
     if neg.sum() >= 1:
@@ -126,16 +136,7 @@ def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
     ax_b.set_xlabel("fold length L / H")
     ax_b.set_ylabel("-Delta E / (mu H^2)")
     ax_b.legend(fontsize=8)
-    ax_b.set_title("(b) energy of the crease")
-    return _save(fig, Path(out) if out is not None else run / "figures" / "branch.png")
+    panel_title(ax_b, "b", "energy of the crease")
+    return save(fig, Path(out) if out is not None else run / "figures" / "branch.png")
 
 
-
-def _save(fig, path: Path) -> Path:
-    import matplotlib.pyplot as plt
-
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path

@@ -24,26 +24,23 @@ from __future__ import annotations
 import json
 import logging
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import matplotlib as mpl
 import numpy as np
 import xarray as xr
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
 from crease.analysis import furrow as analysis
 from crease.io import RunDirectory, read_dataset
+from crease.plots.style import DPI, new_figure, save
 from crease.theory.similarity import similarity_function
 
 log = logging.getLogger(__name__)
 
-DPI = 150
 #: Figure sizes in inches: Fig. 2 without / with the fold-length panel, Fig. 3.
 CURVATURE_FIGSIZE = (4.8, 3.6)
 CURVATURE_FOLD_FIGSIZE = (9.6, 3.6)
@@ -107,30 +104,6 @@ def _scatter_by_direction(ax, x: np.ndarray, y: np.ndarray, deflating: np.ndarra
 
 
 UNSTABLE_LABEL = "beyond the minimum of V"
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    """Write ``fig`` as PNG at ``DPI`` through a temporary file in the same directory."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png", dpi=DPI)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    finally:
-        fig.clear()
-    log.info("wrote %s", path)
-    return path
-
-
-def _new_figure(figsize: tuple[float, float]) -> Figure:
-    fig = Figure(figsize=figsize, dpi=DPI, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def _has_fold(ds: xr.Dataset) -> bool:
@@ -226,7 +199,7 @@ def build_curvature_figure(ds: xr.Dataset, fits: dict) -> Figure:
     """Paper Fig. 2 as a :class:`~matplotlib.figure.Figure` (see :func:`curvature_figure`)."""
     fits = _denull(fits or {})
     fold = _has_fold(ds)
-    fig = _new_figure(CURVATURE_FOLD_FIGSIZE if fold else CURVATURE_FIGSIZE)
+    fig = new_figure(CURVATURE_FOLD_FIGSIZE if fold else CURVATURE_FIGSIZE)
     axes = fig.subplots(1, 2 if fold else 1, squeeze=False)[0]
     _draw_curvature(axes[0], ds, fits.get("curvature") or {})
     axes[0].set_title("(a) tip curvature", fontsize=9, loc="left")
@@ -259,7 +232,7 @@ def curvature_figure(ds: xr.Dataset, fits: dict, path: Path | str) -> Path:
     Path
         ``path``.
     """
-    return _save(build_curvature_figure(ds, fits), Path(path))
+    return save(build_curvature_figure(ds, fits), Path(path))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -297,7 +270,7 @@ def build_profiles_figure(ds: xr.Dataset, fits: dict, n_profiles: int = 8) -> Fi
     ell = analysis.branch_length_scale(ds)
     steps = analysis.profile_steps(ds, n_profiles)
 
-    fig = _new_figure(PROFILES_FIGSIZE)
+    fig = new_figure(PROFILES_FIGSIZE)
     raw, col = fig.subplots(1, 2)
     if steps.size == 0:
         for ax in (raw, col):
@@ -368,7 +341,7 @@ def profiles_figure(ds: xr.Dataset, fits: dict, path: Path | str, n_profiles: in
     Path
         ``path``.
     """
-    return _save(build_profiles_figure(ds, fits, n_profiles), Path(path))
+    return save(build_profiles_figure(ds, fits, n_profiles), Path(path))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -386,7 +359,7 @@ def build_tip_stretch_figure(ds: xr.Dataset, fits: dict) -> Figure:
     k_ell = np.asarray(ds["kappa"].values, dtype=float)[ok] * ell
     lam = lam_all[ok]
     lam_b = analysis.surface_biot_stretch(str(ds.attrs.get("geometry", "plane")))
-    fig = _new_figure(TIP_STRETCH_FIGSIZE)
+    fig = new_figure(TIP_STRETCH_FIGSIZE)
     ax_d, ax_k = fig.subplots(1, 2)
     _scatter_by_direction(ax_d, d_ell, lam, _deflating(d_ell))
     past = analysis.unstable_usable_steps(ds) & np.isfinite(lam_all)
@@ -445,7 +418,7 @@ def tip_stretch_figure(ds: xr.Dataset, fits: dict, path: Path | str) -> Path:
     path : path-like
         Output PNG.
     """
-    return _save(build_tip_stretch_figure(ds, fits), Path(path))
+    return save(build_tip_stretch_figure(ds, fits), Path(path))
 
 
 # --------------------------------------------------------------------------------------------------

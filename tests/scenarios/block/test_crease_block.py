@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from crease import io
+from crease.analysis.block import block_units
 from crease.scenarios.block.config import CreaseConfig
 from crease.scenarios.block.job import run_fold
 from crease.scenarios.block.model import rescaled_crease, solve_crease
@@ -55,7 +56,7 @@ def test_contact_traction_is_the_half_power_over_two_decades(crease_run):
 def test_signorini_conditions_hold(crease_run):
     out, s = crease_run
     assert s["contact"]["max_penetration"] < 1e-12
-    ds = io.read_dataset(out / "branch.nc")
+    ds = block_units(io.read_dataset(out / "branch.nc"))
     # the traction along T-C reaches tens of mu near T; the largest tension is a discretisation
     # remainder at C, four orders below it
     assert s["contact"]["max_tension"] < 1e-3 * np.nanmax(ds.traction.values)
@@ -66,12 +67,12 @@ def test_run_directory_is_complete_and_round_trips(crease_run):
     out, s = crease_run
     summary = json.loads((out / "summary.json").read_text())
     assert summary == json.loads(json.dumps(s))
-    ds = io.read_dataset(out / "branch.nc")
+    ds = block_units(io.read_dataset(out / "branch.nc"))
     for name in ("stretch", "fold_length", "energy", "energy_difference", "profile_x", "profile_y",
                  "traction", "traction_distance"):
         assert "units" in ds[name].attrs
     assert (out / "figures" / "crease.png").stat().st_size > 10_000
-    assert (out / "fields" / "crease_mesh.npz").exists()
+    assert (out / "fields" / "crease.pvd").exists()
     # the fold length was requested and reached to 1e-3
     assert float(ds.fold_length[-1]) == pytest.approx(0.0429, rel=2e-3)
     # the compressed block is below the Maxwell stretch of a small crease, and the crease lowers E
@@ -131,7 +132,9 @@ def test_killed_sweep_resumes_after_its_last_finished_step(coarse_crease, tmp_pa
     with pytest.raises(KeyboardInterrupt):
         fj.run_fold(cfg, out, threads=2)
     assert not (out / "summary.json").exists()
-    assert json.loads((out / "checkpoint" / "meta.json").read_text())["steps"] == 1
+    # the first crease of the sweep is checkpointed, the second is not
+    assert (out / "checkpoint" / "step000000" / "state.npz").exists()
+    assert not (out / "checkpoint" / "step000001").exists()
 
     def no_seed(*a, **k):
         raise AssertionError("a resumed sweep must not start the branch again")
@@ -139,7 +142,7 @@ def test_killed_sweep_resumes_after_its_last_finished_step(coarse_crease, tmp_pa
     monkeypatch.setattr(fj, "solve_crease", no_seed)
     monkeypatch.setattr(fj, "refine_crease", lambda model, *a, **k: model)
     summary = fj.run_fold(cfg, out, threads=2)
-    ds = io.read_dataset(out / "branch.nc")
+    ds = block_units(io.read_dataset(out / "branch.nc"))
     np.testing.assert_allclose(ds.stretch.values, [0.628, 0.634], atol=1e-4)
     assert float(ds.stretch[0]) == calls[0]  # the first step is the one saved before the kill
     assert np.all(np.diff(ds.fold_length.values) < 0)

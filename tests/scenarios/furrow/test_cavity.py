@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from crease.scenarios.furrow.deflation import Deflation
+from crease.scenarios.furrow.branch import FurrowBranch
 from crease.scenarios.furrow.exact import cavity_pressure
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
 from crease.fe.materials import Gent, NeoHookean
@@ -40,7 +40,7 @@ def _deflate_small_cavity(geometry, wall_tension=0.0, material=NeoHookean()):
     mesh = inclusion_mesh(dom, tip_size=0.05, surface_size=0.1, inclusion_size=0.002)
     model = InclusionModel(mesh=mesh, domain=dom, geometry=geometry, wall_tension=wall_tension,
                            material=material)
-    run = Deflation(model, final_volume=0.5, max_curvature=1e9, initial_step=0.05, max_step=0.05,
+    run = FurrowBranch(model, final_volume=0.5, max_curvature=1e9, initial_step=0.05, max_step=0.05,
                     min_step=1e-4, max_steps=100)
     seen = []
     stop = run.run(1.0, 0, prev=run.observe(0, 1.0, 0), on_step=seen.append)

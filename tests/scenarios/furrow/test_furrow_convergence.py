@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from crease.scenarios.furrow.config import FurrowConfig
-from crease.scenarios.furrow.deflation import Deflation
+from crease.scenarios.furrow.branch import FurrowBranch
 from crease.scenarios.furrow.job import run_furrow
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
 from crease.scenarios.furrow.model import InclusionModel
@@ -26,7 +26,7 @@ def _branch(scale: float, center_height: float):
     mesh = inclusion_mesh(dom, tip_size=0.004 * scale, surface_size=0.02 * scale,
                           inclusion_size=0.04 * scale, max_size=0.25 * scale, refine_width=0.5)
     model = InclusionModel(mesh=mesh, domain=dom, geometry="plane")
-    run = Deflation(model, final_volume=0.8, max_curvature=1e9, initial_step=0.05, max_step=0.05,
+    run = FurrowBranch(model, final_volume=0.8, max_curvature=1e9, initial_step=0.05, max_step=0.05,
                     min_step=1e-3, max_steps=20, stability_every=0)
     recs = [run.observe(0, 1.0, 0)]
     stop = run.run(1.0, 0, prev=recs[0], on_step=recs.append)

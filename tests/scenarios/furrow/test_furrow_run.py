@@ -21,6 +21,12 @@ CREASE = [sys.executable, "-m", "crease"]
 COARSE = dict(geometry="plane", tip_size=0.01, surface_size=0.05, final_volume=0.85, max_step=0.02)
 
 
+def _last_checkpoint_step(out):
+    """The last complete step in the run directory's checkpoint (-1 if none)."""
+    steps = [int(p.name[4:]) for p in (out / "checkpoint").glob("step*") if p.name[4:].isdigit()]
+    return max(steps, default=-1)
+
+
 def _coarse_cli(out):
     return CREASE + ["furrow", "--preset", "fig2-plane", "--tip-size", "0.01", "--surface-size", "0.05",
                      "--final-volume", "0.85", "--max-step", "0.02", "--no-progress", "--out", str(out)]
@@ -128,7 +134,7 @@ def test_interrupted_run_resumes_from_its_checkpoint(tmp_path, coarse_run):
     with pytest.raises(KeyboardInterrupt):
         run_furrow(cfg, out, progress=False, on_step=interrupt)
     assert not (out / "summary.json").exists()  # an unfinished run does not look complete
-    assert json.loads((out / "checkpoint" / "meta.json").read_text())["step"] == 3
+    assert _last_checkpoint_step(out) == 3
     res = run_furrow(cfg, out, progress=False)
     assert res.summary["resumed_from_step"] == 3
     ref = coarse_run.branch
@@ -140,16 +146,15 @@ def test_interrupted_run_resumes_from_its_checkpoint(tmp_path, coarse_run):
 def test_killed_process_resumes(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen(_coarse_cli(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    meta = out / "checkpoint" / "meta.json"
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
-        if meta.exists() and json.loads(meta.read_text())["step"] >= 2:
+        if (out / "checkpoint").exists() and _last_checkpoint_step(out) >= 2:
             break
         time.sleep(0.02)
     assert proc.poll() is None, "run finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    killed_at = json.loads(meta.read_text())["step"]
+    killed_at = _last_checkpoint_step(out)
     assert not (out / "summary.json").exists()
     done = subprocess.run(_coarse_cli(out), capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
@@ -157,3 +162,60 @@ def test_killed_process_resumes(tmp_path):
     assert summary["resumed_from_step"] == killed_at
     ds = read_dataset(out / "branch.nc")
     assert np.all(np.diff(ds["step"].values) == 1) and ds["step"].values[0] == 0
+
+
+def test_fields_are_a_paraview_time_series_in_the_units_of_the_branch(coarse_run):
+    import xml.etree.ElementTree as ET
+
+    import meshio
+
+    fields = coarse_run.path / "fields"
+    listed = [d.get("file") for d in ET.parse(fields / "fields.pvd").getroot().iter("DataSet")]
+    assert listed == sorted(p.name for p in fields.glob("*.vtu")) and len(listed) >= 2
+    ds = coarse_run.branch
+    for name in listed:
+        m = meshio.read(fields / name)
+        u = m.point_data["displacement"]
+        assert u.shape[1] == 3 and np.all(u[:, 2] == 0)  # Warp By Vector works on it as it is
+        for values in (u, m.point_data["pressure"], m.cell_data["det_F"][0]):
+            assert np.all(np.isfinite(values))
+        # the vertex on the axis at the free surface moves down by d (metres, as in branch.nc)
+        step = int(name.split("_")[1].split(".")[0])
+        top = m.points[:, 1].max()
+        tip = np.argmin(np.hypot(m.points[:, 0], m.points[:, 1] - top))
+        assert -u[tip, 1] == pytest.approx(float(ds["d"].sel(step=step)), rel=1e-10, abs=1e-15)
+
+
+def test_branch_follows_the_cf_conventions(coarse_run):
+    ds = read_dataset(coarse_run.path / "branch.nc")
+    assert ds.attrs["Conventions"].startswith("CF-")
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert ds[name].attrs.get("units"), name
+        assert ds[name].attrs.get("long_name"), name
+    for flag in ("converged", "kappa_resolved", "past_volume_minimum"):
+        assert ds[flag].dtype.kind == "i" and list(ds[flag].attrs["flag_values"]) == [0, 1]
+    for param in ("ell", "mu", "radius"):
+        assert ds.attrs[f"{param}_units"] in ("m", "Pa")
+
+
+def test_a_run_is_repeated_from_its_own_config(coarse_run, tmp_path):
+    out = tmp_path / "again"
+    proc = subprocess.run(CREASE + ["run", str(coarse_run.path / "config.toml"), "--out", str(out),
+                                    "--no-progress"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    again = read_dataset(out / "branch.nc")
+    np.testing.assert_array_equal(again["step"].values, coarse_run.branch["step"].values)
+    np.testing.assert_allclose(again["d"].values, coarse_run.branch["d"].values, rtol=1e-12)
+    # the same command on the finished directory itself says it is done and changes nothing
+    before = (coarse_run.path / "summary.json").read_text()
+    proc = subprocess.run(CREASE + ["run", str(coarse_run.path / "config.toml"), "--no-progress"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (coarse_run.path / "summary.json").read_text() == before
+
+
+def test_version():
+    import crease
+
+    proc = subprocess.run(CREASE + ["--version"], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.strip() == f"crease {crease.__version__}"

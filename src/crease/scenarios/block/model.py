@@ -164,35 +164,43 @@ class CreaseModel:
         return self.contact.metrics(self.vec, self.residual(), self.domain.fold_reference_length)
 
     # --- saving and restoring a solved state (checkpoints) -----------------------------------------
-    def save_state(self, path) -> None:
-        """Write the state, the compression and what rebuilds the mesh to ``path`` (npz, atomically)."""
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """The state, the compression and what rebuilds the mesh (for a checkpoint or ``save_state``)."""
         from dataclasses import asdict
-
-        from crease import io
 
         d = self.domain
         meta = {"fold_reference_length": d.fold_reference_length, "half_width": d.half_width,
                 "depth": d.depth, "stretch": self.stretch, "ndof": self.ndof,
                 "surface_tension": float(self.surface_tension.Get()), **asdict(self.mesh_options)}
-        io.write_npz_atomic(Path(path), vec=self.vec, **{k: np.asarray(v) for k, v in meta.items()})
+        return {"vec": self.vec.copy(), **{k: np.asarray(v) for k, v in meta.items()}}
 
     @classmethod
-    def load_state(cls, path, **kwargs) -> "CreaseModel":
-        """The model saved by ``save_state``: the same mesh is rebuilt (netgen is deterministic; the DOF
-        count is checked) and the state restored."""
-        with np.load(path) as f:
-            meta = {k: f[k].item() for k in f.files if k != "vec"}
-            vec = f["vec"].copy()
+    def from_arrays(cls, arrays: dict[str, np.ndarray], **kwargs) -> "CreaseModel":
+        """The model of ``state_arrays``: the same mesh is rebuilt (netgen is deterministic for the same
+        inputs; the DOF count is checked) and the state restored."""
+        meta = {k: np.asarray(v).item() for k, v in arrays.items() if k != "vec"}
+        vec = np.asarray(arrays["vec"])
         mo = MeshOptions(**{k: meta[k] for k in MeshOptions.__dataclass_fields__})
         domain = BlockDomain(fold_reference_length=meta["fold_reference_length"],
                              half_width=meta["half_width"], depth=meta["depth"])
         model = cls(domain, mo, surface_tension=meta["surface_tension"], **kwargs)
         if model.ndof != meta["ndof"] or vec.size != model.ndof:
-            raise ConvergenceError(f"crease state {path}: the rebuilt mesh has {model.ndof} DOFs, the saved "
-                                   f"state {vec.size}", reason="checkpoint")
+            raise ConvergenceError(f"crease state: the rebuilt mesh has {model.ndof} DOFs, the saved state "
+                                   f"{vec.size}", reason="checkpoint")
         model.vec[:] = vec
         model.stretch = float(meta["stretch"])
         return model
+
+    def save_state(self, path) -> None:
+        """Write :meth:`state_arrays` to ``path`` (npz, atomically)."""
+        from crease import io
+
+        io.write_npz_atomic(Path(path), **self.state_arrays())
+
+    @classmethod
+    def load_state(cls, path, **kwargs) -> "CreaseModel":
+        with np.load(path) as f:
+            return cls.from_arrays({k: f[k] for k in f.files}, **kwargs)
 
     # --- the fold as a bilateral contact ---------------------------------------------------------
     def _fold_fixed(self) -> np.ndarray:

@@ -7,11 +7,11 @@ made here, once (``nondimensional``).
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass, fields, replace
-from typing import Any, Literal
+from dataclasses import dataclass, fields, replace
+from typing import Any
 
 from crease.errors import ConfigError
+from crease.params import Config, param
 from crease.geometry.inclusion import InclusionDomain
 from crease.fe.materials import Material, make_material
 
@@ -31,37 +31,45 @@ PRESETS: dict[str, dict[str, Any]] = {
 
 
 @dataclass(frozen=True, kw_only=True)
-class FurrowConfig:
-    """Inputs of ``crease furrow`` (units in the field names' docs)."""
+class FurrowConfig(Config):
+    """Inputs of ``crease furrow``, in laboratory units (each field's unit in its declaration)."""
 
-    geometry: Literal["plane", "axisym"] = "axisym"
-    inclusion: Literal["liquid", "contracting"] = "liquid"
-    # the gel: "neo-hookean" (the paper) or "gent", strain-stiffening with locking at I1 - 3 = gent_jm
-    material: Literal["neo-hookean", "gent"] = "neo-hookean"
-    gent_jm: float | None = None  # J_m of the Gent material (dimensionless)
-    radius: float = 2.1  # R [mm]
-    gap: float = 2.4  # ell [mm]
-    modulus: float = 1000.0  # mu [Pa]
-    surface_tension: float = 0.0  # gamma [N/m], gel-air
-    wall_tension: float = 0.0  # gamma_w [N/m], gel-liquid on the inclusion wall
-    half_width: float = 15.0  # container half-width [mm]
-    center_height: float = 0.0  # inclusion centre above the bottom [mm]
-    tip_size: float = 1e-3  # element size at the tip [ell]
-    surface_size: float = 0.01  # element size along the surface near the axis [ell]
-    refine_width: float = 0.5  # width of that refined surface band [ell]
-    surface_layer: float = 0.0  # depth of an isotropic layer under that band [ell]; 0: refined edge only
-    max_curvature: float = 1e3  # stop when kappa * ell reaches it
-    final_volume: float = 0.05  # stop when V / V0 reaches it
-    initial_step: float = 0.02  # first decrement of V / V0
-    max_step: float = 0.02
-    min_step: float = 1e-6
-    max_steps: int = 2000
-    follow_unstable: bool = False  # go on past a loss of stability (recorded in the summary)
-    # the liquid inclusion after its first volume step: tip deflection d prescribed, or the stretch of
-    # the surface next to the tip ("tip": passes the turning points of d and V near the Biot stretch)
-    control: Literal["deflection", "tip"] = "deflection"
-    order: int = 2  # displacement order (pressure one lower: Taylor-Hood)
-    preset: str | None = None
+    geometry: str = param("axisym", "plane strain (2D experiment) or axisymmetric (3D)",
+                          choices=("plane", "axisym"))
+    inclusion: str = param("liquid", "the inclusion: liquid (uniform pressure, prescribed volume) or "
+                           "contracting (its wall driven to a shrunk copy of itself)",
+                           choices=("liquid", "contracting"))
+    material: str = param("neo-hookean", "the gel: neo-hookean (the paper) or gent (strain-stiffening)",
+                          choices=("neo-hookean", "gent"))
+    gent_jm: float | None = param(None, "Gent locking value J_m of I1 - 3 (with --material gent)", gt=0)
+    radius: float = param(2.1, "inclusion radius R", unit="mm", gt=0)
+    gap: float = param(2.4, "gap ell between the inclusion top and the free surface", unit="mm", gt=0)
+    modulus: float = param(1000.0, "shear modulus mu", unit="Pa", gt=0)
+    surface_tension: float = param(0.0, "surface tension gamma of the free surface (gel-air)", unit="N/m",
+                                   ge=0)
+    wall_tension: float = param(0.0, "tension of the inclusion wall (gel-liquid)", unit="N/m", ge=0)
+    half_width: float = param(15.0, "container half-width", unit="mm", gt=0)
+    center_height: float = param(0.0, "height of the inclusion centre above the container bottom",
+                                 unit="mm")
+    tip_size: float = param(1e-3, "element size at the tip", unit="ell", ge=1e-7, le=0.1)
+    surface_size: float = param(0.01, "element size along the surface near the axis", unit="ell", le=0.5)
+    refine_width: float = param(0.5, "width of the refined surface band", unit="ell", gt=0)
+    surface_layer: float = param(0.0, "depth of an isotropic layer under that band (0: refined edge "
+                                 "only)", unit="ell", ge=0, lt=0.5)
+    max_curvature: float = param(1e3, "stop when kappa*ell reaches this", gt=0)
+    final_volume: float = param(0.05, "stop when V/V0 reaches this", gt=0, lt=1)
+    initial_step: float = param(0.02, "first decrement of V/V0", gt=0, lt=1)
+    max_step: float = param(0.02, "largest decrement of V/V0 per step (in the control's units once "
+                            "the branch is followed in d or the tip stretch)", gt=0, lt=1)
+    min_step: float = param(1e-6, "smallest step before the run stops", gt=0, lt=1)
+    max_steps: int = param(2000, "step budget", gt=0)
+    follow_unstable: bool = param(False, "go on along the branch past a loss of stability",
+                                  flag="--follow-unstable/--stop-on-instability")
+    control: str = param("deflection", "liquid inclusion, after its first volume step: follow the branch "
+                         "in the tip deflection d (deflection) or in the surface stretch next to the tip "
+                         "(tip, passes the turning points of d and V)", choices=("deflection", "tip"))
+    order: int = param(2, "displacement order (the pressure one lower: Taylor-Hood)", choices=(2, 3))
+    preset: str | None = param(None, "named configuration", choices=tuple(PRESETS), cli=False)
 
     # --- construction -------------------------------------------------------------------------
     @classmethod
@@ -70,7 +78,7 @@ class FurrowConfig:
         base: dict[str, Any] = {}
         if name is not None:
             if name not in PRESETS:
-                raise ConfigError(f"--preset must be one of {sorted(PRESETS)} (got '{name}')")
+                raise ConfigError(f"--preset must be one of {', '.join(PRESETS)} (got '{name}')")
             base = dict(PRESETS[name], preset=name)
         base.update({k: v for k, v in overrides.items() if v is not None})
         known = {f.name for f in fields(cls)}
@@ -86,58 +94,35 @@ class FurrowConfig:
         cfg.validate()
         return cfg
 
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    # --- validation ---------------------------------------------------------------------------
-    def validate(self) -> None:
+    # --- rules between fields -----------------------------------------------------------------
+    def check(self) -> None:
         def need(cond: bool, option: str, allowed: str, value: Any) -> None:
             if not cond:
                 raise ConfigError(f"--{option} must be {allowed} (got {value})")
 
-        finite = lambda v: isinstance(v, (int, float)) and math.isfinite(v)  # noqa: E731
-        need(self.geometry in ("plane", "axisym"), "geometry", "'plane' or 'axisym'", self.geometry)
-        need(self.inclusion in ("liquid", "contracting"), "inclusion", "'liquid' or 'contracting'",
-             self.inclusion)
-        need(self.material in ("neo-hookean", "gent"), "material", "'neo-hookean' or 'gent'", self.material)
         if self.material == "gent":
-            need(self.gent_jm is not None and finite(self.gent_jm) and self.gent_jm > 0, "gent-jm",
-                 "> 0 for the Gent material", self.gent_jm)
+            need(self.gent_jm is not None, "gent-jm", "> 0 for the Gent material (--material gent)", self.gent_jm)
         else:
             need(self.gent_jm is None, "gent-jm", "unset unless --material gent", self.gent_jm)
-        need(self.control in ("deflection", "tip"), "control", "'deflection' or 'tip'", self.control)
-        need(finite(self.radius) and self.radius > 0, "radius", "> 0 mm", self.radius)
-        need(finite(self.gap) and self.gap > 0, "gap", "> 0 mm", self.gap)
-        need(finite(self.modulus) and self.modulus > 0, "modulus", "> 0 Pa", self.modulus)
-        need(finite(self.surface_tension) and self.surface_tension >= 0, "surface-tension", ">= 0 N/m",
-             self.surface_tension)
-        need(finite(self.wall_tension) and self.wall_tension >= 0, "wall-tension", ">= 0 N/m",
-             self.wall_tension)
-        need(finite(self.half_width) and self.half_width > 1.2 * self.radius, "half-width",
-             f"> 1.2 x radius = {1.2 * self.radius:g} mm", self.half_width)
+        need(self.inclusion == "liquid" or self.control == "deflection", "control",
+             "deflection with --inclusion contracting (its wall is driven: there is no volume to turn "
+             "into an unknown)", self.control)
+        # the mesh is built in units of ell: keep the domain within what netgen grades in seconds
+        need(0.05 <= self.radius / self.gap <= 50, "radius", f"between 0.05 and 50 gaps ell = {self.gap:g} mm "
+             "(R/ell; the paper: 0.4-6)", self.radius)
+        need(self.half_width > 1.2 * self.radius, "half-width", f"> 1.2 x radius = {1.2 * self.radius:g} mm",
+             self.half_width)
+        need(self.half_width <= 100 * self.gap, "half-width", f"at most 100 gaps ell = {100 * self.gap:g} mm "
+             "(the mesh is built in units of ell)", self.half_width)
         need(self.gap < self.half_width, "gap", f"smaller than the slab half-width {self.half_width:g} mm",
              self.gap)
-        need(finite(self.center_height) and self.center_height > -self.radius, "center-height",
-             f"> -radius = {-self.radius:g} mm", self.center_height)
-        need(finite(self.tip_size) and 1e-7 <= self.tip_size <= 0.1, "tip-size", "in [1e-7, 0.1] (units of ell)",
-             self.tip_size)
-        need(finite(self.surface_size) and self.tip_size <= self.surface_size <= 0.5, "surface-size",
-             "in [tip-size, 0.5] (units of ell)", self.surface_size)
-        need(finite(self.max_curvature) and self.max_curvature > 0, "max-curvature", "> 0 (kappa*ell)",
-             self.max_curvature)
-        need(finite(self.final_volume) and 0 < self.final_volume < 1, "final-volume", "in (0, 1)",
-             self.final_volume)
-        need(finite(self.max_step) and 0 < self.max_step < 1, "max-step", "in (0, 1)", self.max_step)
-        need(0 < self.min_step <= self.max_step, "min-step", f"in (0, max-step = {self.max_step:g}]",
-             self.min_step)
-        need(finite(self.surface_layer) and 0 <= self.surface_layer < 0.5,
-             "surface-layer", "in [0, 0.5) (units of ell; 0 for none)", self.surface_layer)
-        need(finite(self.refine_width) and 0 < self.refine_width <= 0.5 * self.half_width / self.gap,
-             "refine-width", f"in (0, half-width/2 = {0.5 * self.half_width / self.gap:g}] (units of ell)",
-             self.refine_width)
-        need(isinstance(self.max_steps, int) and self.max_steps > 0, "max-steps", "a positive integer",
-             self.max_steps)
-        need(self.order in (2, 3), "order", "2 or 3", self.order)
+        need(self.center_height > -self.radius, "center-height", f"> -radius = {-self.radius:g} mm",
+             self.center_height)
+        need(self.surface_size >= self.tip_size, "surface-size", f"in [tip-size = {self.tip_size:g}, 0.5] "
+             "(units of ell)", self.surface_size)
+        need(self.refine_width <= 0.5 * self.half_width / self.gap, "refine-width",
+             f"in (0, half-width/2 = {0.5 * self.half_width / self.gap:g}] (units of ell)", self.refine_width)
+        need(self.min_step <= self.max_step, "min-step", f"in (0, max-step = {self.max_step:g}]", self.min_step)
 
     # --- derived, in units of ell and mu -----------------------------------------------------
     @property

@@ -1,10 +1,11 @@
-"""Quasi-static deflation of the inclusion: adaptive steps in the volume, monitors, stop reasons.
+"""The furrow branch: deflate (or re-inflate) the inclusion, follow the furrow, stop with a reason.
 
-The load parameter is the inclusion volume fraction V/V0 (liquid model: the prescribed volume; the
-contracting model: the volume of the shrunk wall). Each step is predicted by linear extrapolation of the
-last two states (secant predictor), corrected by Newton, cut back on failure and grown when Newton
-converges in few iterations. After each converged step the monitors look for the reasons a furrow run
-ends (DESIGN.md section 5) *before* Newton fails:
+A :class:`FurrowBranch` is what the generic continuation (``crease.fe.continuation``) follows. The
+control is the inclusion volume fraction V/V0 (liquid model: the prescribed volume; contracting: the
+volume of the shrunk wall); a deflating liquid inclusion is followed, after its first volume step, in
+the tip deflection d (or the surface stretch next to the tip), so that limit points of V are passed.
+Each step is predicted by linear extrapolation of the last two states (secant predictor). After each
+converged step the monitors look for the reasons a furrow run ends *before* Newton fails:
 
 ``wall_instability``   an element at the inclusion wall has (nearly) inverted: the wall creases
 ``surface_folding``    the free surface folds at the mesh scale (local surface stretch collapses, or a
@@ -13,6 +14,7 @@ ends (DESIGN.md section 5) *before* Newton fails:
 ``max_curvature``      kappa * ell reached ``max_curvature``
 ``loss_of_stability``  the lowest eigenvalue of the constrained Hessian turned negative (crease.fe.stability):
                        a bifurcation, or a limit point of the volume-controlled path
+``limit_point``        d reaches a maximum under deflection control (the tip sharpens at a fixed d)
 ``solver_failure``     Newton failed at the smallest step with no monitor triggered
 ``max_steps``          the step budget ran out
 """
@@ -29,10 +31,12 @@ import numpy as np
 import ngsolve as ngs
 
 from crease.errors import ConvergenceError
-from crease.scenarios.furrow.model import InclusionModel
-from crease.scenarios.furrow.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
+from crease.fe.continuation import Continuation, StepControl, StopInfo
 from crease.fe.energy import deformed_line_element
 from crease.fe.newton import Border, Newton
+from crease.fe.stability import StabilityAnalysis
+from crease.scenarios.furrow.model import InclusionModel
+from crease.scenarios.furrow.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
 
 log = logging.getLogger(__name__)
 
@@ -48,9 +52,6 @@ MIN_SURFACE_STRETCH = 0.2
 #: from the det F monitor; and the det F below which an element there counts as inverted
 FOOT_RADIUS = 0.06
 MIN_FOOT_DET_F = 0.2
-#: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
-#: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
-#: the cavity wall creases at the scale of its elements (DESIGN.md section 5).
 #: stop reasons that are located by refining the step (the others end the run where they occur)
 EVENTS = ("wall_instability", "surface_folding", "loss_of_stability")
 #: Tip control: the stretch x(X_1)/X_1 of the surface vertex nearest X_1 (units of ell) is prescribed;
@@ -64,6 +65,9 @@ TRACK_SHIFT = 0.05
 #: Between the regular stability checks of a large mesh, one is made whenever kappa has grown by
 #: this factor since the last.
 SHARPENING_RATIO = 1.1
+#: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
+#: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
+#: the cavity wall creases at the scale of its elements.
 WALL_CREASE_STRETCH = {"plane": 0.65, "axisym": 2.4 ** (-1.0 / 3.0)}
 
 
@@ -92,39 +96,41 @@ class StepRecord:
     past_volume_minimum: bool = False  # the step lies beyond the first minimum of V along the branch
 
 
-@dataclass
-class StopInfo:
-    reason: str
-    message: str
-    where: tuple[float, float] | None = None
-    details: dict = field(default_factory=dict)
+class FurrowBranch:
+    """The furrow branch of one ``InclusionModel``, from its current state towards ``final_volume``.
 
-
-class Deflation:
-    """Drives one ``InclusionModel`` from its current state towards ``final_volume``."""
+    ``final_volume`` below the current V/V0 deflates (in V, then in d or the tip stretch: ``control``);
+    above it, the inclusion is re-inflated in V. ``run`` follows the branch with the generic
+    continuation (``self.continuation``), whose state together with :meth:`state` resumes it exactly.
+    """
 
     def __init__(self, model: InclusionModel, *, final_volume: float, max_curvature: float,
                  initial_step: float, max_step: float, min_step: float, max_steps: int,
                  locate_tolerance: float = 1e-3, stability_every: int | None = None,
-                 control: str | None = None, follow_unstable: bool = False):
+                 control: str | None = None, follow_unstable: bool = False,
+                 start_volume: float | None = None):
         self.model = model
         self.solver = Newton(model.lagrangian, model.state)
+        self.steps = StepControl(size=initial_step, max=max_step, min=min_step, locate=locate_tolerance)
+        self.continuation = Continuation(self, self.steps, max_steps=max_steps)
         self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)
         self.final_volume = final_volume
         self.max_curvature = max_curvature
-        self.step_size = initial_step
         self.max_step = max_step
         self.min_step = min_step
-        self.max_steps = max_steps
         self.locate_tolerance = locate_tolerance
         # the liquid inclusion is followed in the tip deflection d after its first volume step, so that
         # limit points of the volume (where the volume-controlled furrow would jump) are passed
         # ``tip``: the stretch of the surface next to the tip is prescribed instead of d; it falls
         # monotonically where d and V both turn (the tip sharpening at a nearly fixed load)
-        self.control = control or ("deflection" if model.inclusion == "liquid" else "volume")
-        if self.control not in ("volume", "deflection", "tip", "arclength"):
+        self.control_kind = control or ("deflection" if model.inclusion == "liquid" else "volume")
+        # re-inflation is followed in the volume (an inflating furrow has no limit point of V)
+        self.inflating = final_volume > (1.0 if start_volume is None else start_volume)
+        if self.inflating:
+            self.control_kind = "volume"
+        if self.control_kind not in ("volume", "deflection", "tip", "arclength"):
             raise ValueError(f"control must be 'volume', 'deflection', 'tip' or 'arclength' "
-                             f"(got {self.control!r})")
+                             f"(got {self.control_kind!r})")
         self.mode = "volume"
         self.border: Border | None = None
         self.limit_points: list[dict] = []
@@ -134,8 +140,6 @@ class Deflation:
         self.instabilities: list[dict] = []
         self._jump_from: int | None = None
         self._last_step = initial_step
-        from crease.fe.stability import StabilityAnalysis
-
         self.stability = StabilityAnalysis(model)
         # the eigenvalue solve costs about one factorisation: every step on small meshes (0: never)
         if stability_every is None:
@@ -311,7 +315,6 @@ class Deflation:
     def _distance_to_top(self, p) -> float:
         return abs(self.model.domain.thickness - p[1])
 
-    # --- the loop -----------------------------------------------------------------------------
     # --- control: volume (V/V0 decreasing), tip deflection d or tip compression (increasing) ------
     def _setup_border(self) -> None:
         """Bordered control: V_target becomes an unknown, one displacement of the surface is prescribed.
@@ -329,7 +332,7 @@ class Deflation:
         c = np.zeros(space.ndof)
         c[uy_dof] = 1.0
         self._tip_row = c.copy()
-        if self.control == "tip":
+        if self.control_kind == "tip":
             v1 = min((v for v in m.mesh.vertices if abs(v.point[1] - top) < 1e-12 and v.point[0] > 0),
                      key=lambda v: abs(v.point[0] - TIP_CONTROL_X))
             c = np.zeros(space.ndof)
@@ -342,13 +345,13 @@ class Deflation:
         """The control variable of the current state, -c.u (d, or the tip compression 1 - lambda_1)."""
         return -float(self.border.constraint @ self.model.state.vec.FV().NumPy())
 
-    def _control(self, rec: StepRecord) -> float:
+    def control(self, rec: StepRecord) -> float:
         """The control variable of ``rec``, which is the current state."""
         if self.mode == "arclength":
             return self._s
         return rec.volume_fraction if self.mode == "volume" else self._bordered_control()
 
-    def _apply_control(self, target: float) -> None:
+    def apply(self, target: float) -> None:
         if self.mode == "volume":
             self.set_load(target)
         elif self.mode in ("deflection", "tip"):
@@ -365,7 +368,7 @@ class Deflation:
             b.parameter_coefficient = tv / self.model.reference_volume
             b.target = (target - self._s) + td * d1 / self._scale + tv * v1
 
-    def _solve(self, step: int):
+    def solve(self, step: int):
         if self.mode == "volume":
             return self.solver.solve(step=step)
         return self.solver.solve(step=step, border=self.border)  # deflection or arclength
@@ -374,154 +377,168 @@ class Deflation:
         """After the first volume step: continue in d (or the tip compression), with step limits
         scaled by its rate of change per unit V/V0 there."""
         dv = prev.volume_fraction - rec.volume_fraction
-        if self.control == "tip":
+        if self.control_kind == "tip":
             scale = (prev.tip_stretch - rec.tip_stretch) / dv
         else:
             scale = (rec.d - prev.d) / dv
-        self.mode = self.control
+        self.mode = self.control_kind
         self._s = 0.0
         self._hist = [(prev.d, prev.volume_fraction), (rec.d, rec.volume_fraction)]
         self._scale = scale
-        self.step_size *= scale
+        self.steps.size *= scale
         self._prev_vec = None
         if self.border is None:
             self._setup_border()
 
-    @property
-    def _limits(self) -> tuple[float, float, float]:
+    def limits(self) -> tuple[float, float, float]:
         """(max_step, min_step, locate_tolerance) in the current control variable."""
         k = 1.0 if self.mode in ("volume", "arclength") else self._scale
         return self.max_step * k, self.min_step * k, self.locate_tolerance * k
 
+    # --- checkpoint ---------------------------------------------------------------------------
     def state(self) -> dict:
-        """Continuation state for a checkpoint."""
-        return {"mode": self.mode, "step_size": self.step_size, "scale": getattr(self, "_scale", 1.0),
-                "v_target": float(self.model.v_target.Get()), "limit_points": self.limit_points,
-                "instabilities": self.instabilities, "s": getattr(self, "_s", 0.0),
-                "hist": getattr(self, "_hist", None),
-                "unstable_mode": list(self._unstable_mode) if self._unstable_mode else None}
+        """Everything the branch needs to go on exactly as it would have (JSON), the continuation's
+        included; the predictor's previous state vector is in :meth:`state_arrays`."""
+        return {"continuation": self.continuation.state(), "mode": self.mode,
+                "scale": getattr(self, "_scale", 1.0), "v_target": float(self.model.v_target.Get()),
+                "border_target": self.border.target if self.border is not None else None,
+                "limit_points": self.limit_points, "instabilities": self.instabilities,
+                "s": getattr(self, "_s", 0.0), "hist": getattr(self, "_hist", None),
+                "unstable_mode": list(self._unstable_mode) if self._unstable_mode else None,
+                "jump_from": self._jump_from, "last_step": self._last_step, "eig_max": self._eig_max,
+                "mode_location": list(self._mode_location) if self._mode_location else None,
+                "prev_vt": self._prev_vt, "prev_load": self._prev_load, "slope0": self._slope0,
+                "kappa_checked": self._kappa_checked if math.isfinite(self._kappa_checked) else None,
+                "check_every_step": self._check_every_step,
+                "before": _record_dict(self._before) if self._before is not None else None}
 
-    def restore(self, state: dict) -> None:
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        return {} if self._prev_vec is None else {"prev_vec": self._prev_vec}
+
+    def restore_state(self, state: dict, arrays: dict[str, np.ndarray]) -> None:
+        self.continuation.restore_state(state["continuation"])
+        self.steps = self.continuation.steps
         self.mode = state["mode"]
-        self.step_size = state["step_size"]
         self._scale = state["scale"]
-        self.limit_points = list(state.get("limit_points", []))
-        self.instabilities = list(state.get("instabilities", []))
-        self._s = state.get("s", 0.0)
-        self._hist = [tuple(h) for h in state["hist"]] if state.get("hist") else None
-        self._unstable_mode = tuple(state["unstable_mode"]) if state.get("unstable_mode") else None
+        self.limit_points = list(state["limit_points"])
+        self.instabilities = list(state["instabilities"])
+        self._s = state["s"]
+        self._hist = [tuple(h) for h in state["hist"]] if state["hist"] else None
+        self._unstable_mode = tuple(state["unstable_mode"]) if state["unstable_mode"] else None
+        self._jump_from = state["jump_from"]
+        self._last_step = state["last_step"]
+        self._eig_max = state["eig_max"]
+        self._mode_location = tuple(state["mode_location"]) if state["mode_location"] else None
+        self._prev_vt, self._prev_load, self._slope0 = state["prev_vt"], state["prev_load"], state["slope0"]
+        self._kappa_checked = state["kappa_checked"] if state["kappa_checked"] is not None else math.inf
+        self._check_every_step = state["check_every_step"]
+        self._before = _record(state["before"]) if state["before"] else None
+        self._prev_vec = arrays.get("prev_vec")
         self.model.v_target.Set(state["v_target"])
         if self.mode in ("deflection", "tip", "arclength") and self.border is None:
             self._setup_border()
+        if self.border is not None:
+            self.border.target = state["border_target"]
+        self._restored = True
 
-    # --- the loop -----------------------------------------------------------------------------
-    def run(self, start_fraction: float, start_step: int, *, prev: StepRecord | None = None,
+    # --- the continuation's hooks -------------------------------------------------------------
+    def run(self, start_fraction: float = 1.0, start_step: int = 0, *, prev: StepRecord | None = None,
             on_step: Callable[[StepRecord], None] | None = None) -> StopInfo:
-        step = start_step
-        m = self.model
+        """Follow the branch from the current state (the accepted record ``prev``) to a stop."""
         if prev is None:
-            prev = self.observe(step, start_fraction, 0)
-        if self.mode in ("deflection", "tip"):
+            prev = self.observe(start_step, start_fraction, 0)
+        self.continuation.step = max(self.continuation.step, start_step)
+        if self.mode in ("deflection", "tip") and not getattr(self, "_restored", False):
             self.border.target = -self._bordered_control()
-        backup = m.state.vec.CreateVector()
-        while True:
-            if step - start_step >= self.max_steps:
-                return StopInfo("max_steps", f"{self.max_steps} steps taken")
-            max_step, min_step, locate = self._limits
-            current = self._control(prev)
-            if self.mode == "volume":
-                target = max(current - self.step_size, self.final_volume)
-            else:
-                target = current + self.step_size
-            backup.data = m.state.vec
-            vt_backup = float(m.v_target.Get())
-            self._predict(current, target)
-            self._apply_control(target)
-            t = time.perf_counter()
-            try:
-                report = self._solve(step + 1)
-            except ConvergenceError as exc:
-                m.state.vec.data = backup
-                m.v_target.Set(vt_backup)
-                self.step_size *= 0.5
-                log.debug("cut back to %g: %s", self.step_size, exc)
-                if self.step_size < min_step and self.follow_unstable and self._jump_from != step:
-                    # at a bifurcation the tangent is singular and Newton stalls in small steps; a step
-                    # larger than the last accepted one lands on the branch beyond it
-                    self._jump_from = step
-                    self.step_size = 4 * self._last_step
-                    continue
-                if self.step_size < min_step:
-                    # Newton fails at ever smaller steps: report what the state looked like
-                    stop = self.check(prev, None)
-                    if stop is not None:
-                        return stop
-                    if self._eig_max > 0 and prev.min_eigenvalue < 0.1 * self._eig_max:
-                        where = self._mode_location
-                        return StopInfo("loss_of_stability", f"Newton stalls where the lowest eigenvalue "
-                                        f"of the constrained Hessian has fallen to {prev.min_eigenvalue:.3g} "
-                                        f"(from {self._eig_max:.3g}) mu/ell^2: the branch reaches a "
-                                        f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
-                                        f"{where[1]:.4g}) ell", where,
-                                        {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
-                    turn = self._turning_in_d(prev)
-                    if turn is not None:
-                        return turn
-                    return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
-                                    details={"last_volume_fraction": prev.volume_fraction,
-                                             "control": self.mode})
-                continue
-            fraction = target if self.mode == "volume" else float(m.v_target.Get()) / m.reference_volume
-            rec = self.observe(step + 1, fraction, report.iterations)
-            rec.wall_s = time.perf_counter() - t
-            stop = self.check(rec, prev)
-            events = EVENTS + (("target_reached",) if self.mode != "volume" else ())
-            if stop is not None and stop.reason in events and self.step_size > locate:
-                # an instability (or the target) was crossed within this step: go back and approach
-                # it in smaller steps, so that it is located to ``locate_tolerance``
-                m.state.vec.data = backup
-                m.v_target.Set(vt_backup)
-                self.step_size *= 0.25
-                # the smaller steps must see the instability too, not only every few steps
-                self._check_every_step = self._check_every_step or stop.reason == "loss_of_stability"
-                continue
-            self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
-            self._last_step = abs(target - current)
-            if self.mode == "arclength":
-                self._s = target
-                self._hist = [self._hist[1], (rec.d, rec.volume_fraction)]
-            step += 1
-            if self.mode != "volume" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
-                # V passed a minimum along the branch: under volume control the furrow would jump here
-                self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
-                                          "d_over_ell": prev.d, "kappa_ell": prev.kappa})
-                if not rec.min_eigenvalue < 0:
-                    # the step jumped over the zero crossing of the mode, which is unstable under
-                    # volume control from here on: look again, where a tip mode's eigenvalue goes
-                    rec.min_eigenvalue = self._lowest_eigenvalue(rec.kappa)
-            if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
-                rec = self._land_on_volume(rec, step) or rec
-            # beyond the minimum of V the furrow is unstable under volume control (the experiment)
-            rec.past_volume_minimum = bool(self.limit_points)
-            if on_step is not None:
-                on_step(rec)
-            if stop is not None:
-                return stop
-            if self.mode == "volume" and self.control in ("deflection", "tip", "arclength"):
-                self._switch_to_bordered(prev, rec)
-                max_step = self._limits[0]
-            elif self._slope0 is None and rec.d > prev.d:
-                self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
-            self._before = prev
-            if math.isfinite(rec.min_eigenvalue) and math.isfinite(rec.kappa):
-                self._kappa_checked = rec.kappa
-                if rec.min_eigenvalue < 0:
-                    self._unstable_mode = (rec.min_eigenvalue, rec.kappa)
-            prev = rec
-            if report.iterations <= 4:
-                self.step_size = min(self.step_size * 1.5, max_step)
-            elif report.iterations >= 8:
-                self.step_size *= 0.7
+        return self.continuation.run(prev, on_step=on_step)
+
+    @property
+    def events(self) -> tuple[str, ...]:
+        return EVENTS + (("target_reached",) if self.mode != "volume" else ())
+
+    def target(self, current: float, size: float) -> float:
+        if self.mode != "volume":
+            return current + size
+        if self.inflating:
+            return min(current + size, self.final_volume)
+        return max(current - size, self.final_volume)
+
+    def snapshot(self):
+        backup = self.model.state.vec.CreateVector()
+        backup.data = self.model.state.vec
+        return backup, float(self.model.v_target.Get())
+
+    def restore(self, snap) -> None:
+        self.model.state.vec.data = snap[0]
+        self.model.v_target.Set(snap[1])
+
+    def record(self, step: int, target: float, report) -> StepRecord:
+        m = self.model
+        fraction = target if self.mode == "volume" else float(m.v_target.Get()) / m.reference_volume
+        return self.observe(step, fraction, report.iterations)
+
+    def located(self, stop: StopInfo) -> None:
+        # the smaller steps must see the instability too, not only every few steps
+        self._check_every_step = self._check_every_step or stop.reason == "loss_of_stability"
+
+    def stalled(self, step: int, prev: StepRecord, exc: ConvergenceError, steps: StepControl) -> StopInfo | None:
+        """Newton failed at the smallest step: jump over a bifurcation (``follow_unstable``), or say why."""
+        min_step = self.limits()[1]
+        if self.follow_unstable and self._jump_from != step:
+            # at a bifurcation the tangent is singular and Newton stalls in small steps; a step
+            # larger than the last accepted one lands on the branch beyond it
+            self._jump_from = step
+            steps.size = 4 * self._last_step
+            return None
+        stop = self.check(prev, None)
+        if stop is not None:
+            return stop
+        if self._eig_max > 0 and prev.min_eigenvalue < 0.1 * self._eig_max:
+            where = self._mode_location
+            return StopInfo("loss_of_stability", f"Newton stalls where the lowest eigenvalue "
+                            f"of the constrained Hessian has fallen to {prev.min_eigenvalue:.3g} "
+                            f"(from {self._eig_max:.3g}) mu/ell^2: the branch reaches a "
+                            f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
+                            f"{where[1]:.4g}) ell", where,
+                            {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
+        turn = self._turning_in_d(prev)
+        if turn is not None:
+            return turn
+        return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
+                        details={"last_volume_fraction": prev.volume_fraction, "control": self.mode})
+
+    def accept(self, rec: StepRecord, prev: StepRecord, snap, current: float, target: float,
+               stop: StopInfo | None, step: int) -> StepRecord:
+        backup, vt_backup = snap
+        self._prev_vec, self._prev_vt, self._prev_load = backup.FV().NumPy().copy(), vt_backup, current
+        self._last_step = abs(target - current)
+        if self.mode == "arclength":
+            self._s = target
+            self._hist = [self._hist[1], (rec.d, rec.volume_fraction)]
+        if self.mode != "volume" and rec.volume_fraction > prev.volume_fraction and not self.limit_points:
+            # V passed a minimum along the branch: under volume control the furrow would jump here
+            self.limit_points.append({"step": prev.step, "volume_fraction": prev.volume_fraction,
+                                      "d_over_ell": prev.d, "kappa_ell": prev.kappa})
+            if not rec.min_eigenvalue < 0:
+                # the step jumped over the zero crossing of the mode, which is unstable under
+                # volume control from here on: look again, where a tip mode's eigenvalue goes
+                rec.min_eigenvalue = self._lowest_eigenvalue(rec.kappa)
+        if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
+            rec = self._land_on_volume(rec, step) or rec
+        # beyond the minimum of V the furrow is unstable under volume control (the experiment)
+        rec.past_volume_minimum = bool(self.limit_points)
+        return rec
+
+    def advance(self, rec: StepRecord, prev: StepRecord) -> None:
+        if self.mode == "volume" and self.control_kind in ("deflection", "tip", "arclength"):
+            self._switch_to_bordered(prev, rec)
+        elif self._slope0 is None and rec.d > prev.d:
+            self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
+        self._before = prev
+        if math.isfinite(rec.min_eigenvalue) and math.isfinite(rec.kappa):
+            self._kappa_checked = rec.kappa
+            if rec.min_eigenvalue < 0:
+                self._unstable_mode = (rec.min_eigenvalue, rec.kappa)
 
     def _turning_in_d(self, prev: StepRecord) -> StopInfo | None:
         """A maximum of d under deflection control: the tip compresses while d no longer grows.
@@ -559,7 +576,7 @@ class Deflation:
             return None
         return self.observe(step, self.final_volume, rec.newton_iterations + report.iterations)
 
-    def _predict(self, current: float, target: float) -> None:
+    def predict(self, current: float, target: float) -> None:
         """Secant predictor: extrapolate the last two converged states linearly in the control."""
         if self._prev_vec is None or self._prev_load is None or self._prev_load == current:
             return
@@ -585,3 +602,15 @@ def _surface_fold(stretch: np.ndarray, half: int = 8) -> int | None:
 def _element_center(mesh: ngs.Mesh, el) -> tuple[float, float]:
     pts = np.array([mesh.vertices[v.nr].point for v in el.vertices])
     return tuple(pts.mean(axis=0))
+
+
+def _record_dict(rec: StepRecord) -> dict:
+    """A step record as JSON-able values (for the controller state of a checkpoint)."""
+    from dataclasses import asdict
+
+    return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in asdict(rec).items()}
+
+
+def _record(values: dict) -> StepRecord:
+    """A step record from the values of :func:`_record_dict` (or of a record file)."""
+    return StepRecord(**{k: (np.asarray(v) if k in ("surface_x", "surface_y") else v) for k, v in values.items()})
