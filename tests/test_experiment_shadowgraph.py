@@ -53,11 +53,12 @@ def test_edge_d_and_kappa_accuracy(rng, R_px):
 
 
 def test_kappa_error_grows_as_the_tip_sharpens(rng):
-    """Noise-free: the first-order blur correction leaves < 0.5 % down to R = 5 px, a few % at 2 px."""
+    """Noise-free, the cusp-shape fit: the first-order blur correction leaves < 0.5 % down to R = 5 px,
+    a few % at 2 px."""
     errors = {}
     for R_px in (2.0, 5.0, 10.0):
         sh, img, truth = _frame(rng, R_px, snr=math.inf)
-        errors[R_px] = analyse_frame(img, scale=SCALE, ell=ELL).kappa / sh.kappa - 1
+        errors[R_px] = analyse_frame(img, scale=SCALE, ell=ELL).kappa_cusp / sh.kappa - 1
     assert abs(errors[10.0]) < 0.005
     assert abs(errors[5.0]) < 0.005
     assert 0.005 < abs(errors[2.0]) < 0.06
@@ -65,7 +66,7 @@ def test_kappa_error_grows_as_the_tip_sharpens(rng):
     sh, img, _ = _frame(rng, 10.0, snr=math.inf)
     raw = analyse_frame(img, scale=SCALE, ell=ELL, opts=ShadowgraphOptions(blur_correction=False))
     sigma2 = 1.5 ** 2 + 1.0 + 1 / 12
-    assert raw.kappa / sh.kappa - 1 == pytest.approx(-sigma2 / (2 * 10.0 ** 2), abs=0.004)
+    assert raw.kappa_cusp / sh.kappa - 1 == pytest.approx(-sigma2 / (2 * 10.0 ** 2), abs=0.004)
 
 
 def test_opening_parameter_and_profile(rng):
@@ -136,5 +137,8 @@ def test_render_from_a_simulated_profile(rng):
     y = np.concatenate([y[keep], [0.0, 0.0]])
     img, truth = render_shadowgraph((x, y), SHAPE, scale=SCALE, rng=rng)
     res = analyse_frame(img, scale=SCALE, ell=ELL)
-    assert abs(res.kappa * R - 1) < 0.03
+    assert abs(res.kappa_cusp * R - 1) < 0.03
+    # the model-free fit of so sharp a tip is noisier; it says so in its standard error
+    assert 0.01 < res.kappa_err * R < 0.06
+    assert abs(res.kappa * R - 1) < 3 * res.kappa_err * R
     assert abs((res.tip_row - truth.ref_row) - 60) < 0.5

@@ -126,11 +126,19 @@ def shadowgraph_branch(results: list[FrameResult], *, files: list[str], scale: f
         {
             "d": ("step", col("d"), {"units": "m", "long_name": "deflection of the tip below the "
                                      "reference level (positive inward)"}),
-            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (cusp-curve "
-                                             "fit with blur correction)"}),
+            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (model-free: "
+                                             "local fit at the tip, blur-corrected; NaN: not "
+                                             "determined, see kappa_reason)"}),
             "kappa_err": ("step", col("kappa_err"), {"units": "1/m", "long_name": "standard error"}),
-            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the tip fit "
-                                     "(lengths in ell)"}),
+            "kappa_reason": ("step", np.array([r.kappa_reason for r in results], dtype=object)),
+            "kappa_cusp": ("step", col("kappa_cusp"), {"units": "1/m", "long_name": "tip curvature of "
+                                                       "the similarity (cusp-curve, paper eq. 3) "
+                                                       "shape fit"}),
+            "kappa_cusp_err": ("step", col("kappa_cusp_err"), {"units": "1/m",
+                                                               "long_name": "standard error"}),
+            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the shape fit "
+                                     "(lengths in ell; NaN: not determined, see a_reason)"}),
+            "a_reason": ("step", np.array([r.a_reason for r in results], dtype=object)),
             "fold_length": ("step", np.full(n, np.nan), {"units": "m", "long_name": "fold length "
                                                          "(not seen in a shadowgraph: NaN)"}),
             "surface_x": (("step", "node"), sx, {"units": "m", "long_name": "distance from the axis"}),
@@ -275,8 +283,12 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
             "edge_width_px_median": float(np.nanmedian([r.edge_width_px for r in ok])),
             "fit_residual_px_median": float(np.nanmedian([r.fit_residual_px for r in ok]))
             if any(r.ok and math.isfinite(r.fit_residual_px) for r in ok) else None,
-            "kappa_method": "cusp-curve fit (paper eq. 3) near the tip, orthogonal distance, first-order "
-                            "blur correction (docs/experiment.md)",
+            "kappa_method": "model-free local fit at the tip (x = x0 + sum c_j s^j, y = y0 + s^2/2, "
+                            "window from the tip radius), orthogonal distance, first-order blur "
+                            "correction; kappa_cusp: the cusp-curve shape fit (paper eq. 3) beside it "
+                            "(docs/experiment.md)",
+            "kappa_not_determined": [{"frame": r.index, "reason": r.kappa_reason} for r in ok
+                                     if r.kappa_reason],
             "reference": reference_used,
         },
         "mesh": None,

@@ -65,9 +65,17 @@ class ShadowgraphOptions:
     fit_tilt: bool = False
     min_contrast_snr: float = 3.0
     a0: float = 1.0  # starting value of the opening a (lengths in ell)
+    local_degree: int = 5  # model-free tip fit: x = x0 + sum_{j<=degree} c_j s^j, y = y0 + s^2/2
+    local_window_radii: float = 2.0  # its window: this many tip radii above the tip ...
+    local_depth_fraction: float = 0.3  # ... and at most this fraction of the depth
 
     def __post_init__(self):
-        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction"):
+        if not (isinstance(self.local_degree, int) and 1 <= self.local_degree <= 9):
+            raise ConfigError(f"local_degree: must be an integer in 1-9, got {self.local_degree!r}")
+        if not (math.isfinite(self.local_depth_fraction) and 0 < self.local_depth_fraction <= 1):
+            raise ConfigError(f"local_depth_fraction: must be in (0, 1], got {self.local_depth_fraction}")
+        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction",
+                     "local_window_radii"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ConfigError(f"shadowgraph option {name}: must be positive, got {v}")
@@ -116,10 +124,14 @@ class FrameResult:
     ok: bool
     reason: str = ""
     d: float = math.nan
-    kappa: float = math.nan
+    kappa: float = math.nan  # model-free: the local fit at the tip (LocalTipFit); NaN if undetermined
     kappa_err: float = math.nan
-    a: float = math.nan
+    kappa_reason: str = ""  # why kappa is not determined
+    kappa_cusp: float = math.nan  # the similarity (cusp-curve) shape fit near the tip (TipFit)
+    kappa_cusp_err: float = math.nan
+    a: float = math.nan  # its opening; NaN if not determined (a_reason)
     a_err: float = math.nan
+    a_reason: str = ""
     tip_col: float = math.nan
     tip_row: float = math.nan
     ref_row: float = math.nan
@@ -127,6 +139,8 @@ class FrameResult:
     fit_residual_px: float = math.nan
     fit_points: int = 0
     window_px: float = math.nan
+    local_window_px: float = math.nan
+    local_points: int = 0
     profile_x: np.ndarray = field(default=None, repr=False)  # m, from the axis outward
     profile_y: np.ndarray = field(default=None, repr=False)  # m, from the reference level, up
     edge: Edge | None = field(default=None, repr=False)
@@ -270,11 +284,18 @@ def _curve(s, eps, A):
     return X, Y, X1, Y1, X2
 
 
-def _project(px, py, eps, A, s0):
-    """Foot points ``s`` on the (tip-centred, unrotated) cusp curve nearest to points (px, py)."""
+def _poly_curve(s, coef):
+    """The tip curve ``x = sum_j coef[j-1] s^j``, ``y = s^2 / 2`` and its derivatives (as :func:`_curve`)."""
+    p = np.polynomial.Polynomial(np.concatenate([[0.0], coef]))
+    return p(s), 0.5 * s ** 2, p.deriv()(s), s, p.deriv(2)(s)
+
+
+def _project(px, py, curve, s0):
+    """Foot points ``s`` on the (tip-centred, unrotated) curve nearest to points (px, py);
+    ``curve(s)`` returns ``X, Y, X', Y', X''`` (``Y = s^2/2``)."""
     s = s0.copy()
     for _ in range(8):
-        X, Y, X1, Y1, X2 = _curve(s, eps, A)
+        X, Y, X1, Y1, X2 = curve(s)
         g = (X - px) * X1 + (Y - py) * Y1
         gp = X1 ** 2 + Y1 ** 2 + (X - px) * X2 + (Y - py) * 1.0
         gp = np.where(gp > 1e-12, gp, X1 ** 2 + Y1 ** 2)
@@ -285,13 +306,25 @@ def _project(px, py, eps, A, s0):
     return s
 
 
-def _initial_s(px, py, eps, A):
+def _initial_s(px, py, curve, eps):
     """Nearest foot point on a coarse grid of s (robust start for :func:`_project`)."""
     smax = math.sqrt(2 * max(float(np.max(py)), 1.0)) * 1.5 + 3 * eps
     grid = np.linspace(-smax, smax, 801)
-    X, Y = _curve(grid, eps, A)[:2]
+    X, Y = curve(grid)[:2]
     d2 = (px[:, None] - X[None, :]) ** 2 + (py[:, None] - Y[None, :]) ** 2
     return grid[np.argmin(d2, axis=1)]
+
+
+def _blurred_distance(qx, qy, s, curve, s2):
+    """Signed normal distance of points from the curve's mid-level contour under a blur of variance
+    ``2 s2``: the curve displaced toward its centre of curvature by ``s2 kappa(s)``."""
+    X, Y, X1, Y1, X2 = curve(s)
+    norm = np.hypot(X1, Y1)
+    nx, ny = -Y1 / norm, X1 / norm  # left normal: toward the air at the tip
+    dist = (qx - X) * nx + (qy - Y) * ny
+    if s2 > 0:
+        dist = dist - s2 * (X1 * 1.0 - Y1 * X2) / norm ** 3
+    return dist
 
 
 def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
@@ -350,18 +383,14 @@ def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
         ct, st = math.cos(tilt), math.sin(tilt)
         dx, dy = px_all - x0, py_all - y0
         qx, qy = ct * dx + st * dy, -st * dx + ct * dy  # into the curve's frame
+
+        def curve(s):
+            return _curve(s, eps, A)
+
         if state["s"] is None:
-            state["s"] = _initial_s(qx, qy, eps, A)
-        s = _project(qx, qy, eps, A, state["s"])
-        state["s"] = s
-        X, Y, X1, Y1, X2 = _curve(s, eps, A)
-        norm = np.hypot(X1, Y1)
-        nx, ny = -Y1 / norm, X1 / norm  # left normal: toward the air at the tip
-        dist = (qx - X) * nx + (qy - Y) * ny
-        if s2 > 0:
-            kap = (X1 * 1.0 - Y1 * X2) / norm ** 3
-            dist = dist - s2 * kap
-        return dist
+            state["s"] = _initial_s(qx, qy, curve, eps)
+        state["s"] = _project(qx, qy, curve, state["s"])
+        return _blurred_distance(qx, qy, state["s"], curve, s2)
 
     p0 = [c0, -r0, math.log(eps0), math.log(A0)] + ([0.0] if fit_tilt else [])
     lA = math.log(A0 if A0 is not None and A0 > 0 else guess[3])
@@ -434,6 +463,162 @@ def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str
     return fit
 
 
+@dataclass
+class LocalTipFit:
+    """Model-free fit of the edge near its extremum, pixel units (``y`` up = minus row).
+
+    The edge near the tip is the curve ``x = x0 + sum_j c_j s^j`` (``j = 1..degree``),
+    ``y = y0 + s^2/2``: any smooth tip whose height grows monotonically away from it on both sides has
+    this form (``s`` is the signed square root of twice the height above the tip), whatever its shape
+    farther out; the curvature at the tip is ``1/c_1^2``. ``ok`` False: not determined, ``reason``.
+    """
+
+    ok: bool
+    reason: str = ""
+    col: float = math.nan
+    row: float = math.nan
+    kappa_px: float = math.nan
+    kappa_err_px: float = math.nan
+    residual_px: float = math.nan
+    n_points: int = 0
+    window_px: float = math.nan  # height of the window above the tip
+
+
+def fit_local_curve(rows: np.ndarray, cols: np.ndarray, *, degree: int = 5, sigma_px: float = 0.0,
+                    guess: tuple[float, float, float]) -> LocalTipFit:
+    """Fit ``x = x0 + sum_{j=1..degree} c_j s^j``, ``y = y0 + s^2/2`` to edge points (orthogonal
+    distance, the blur displacement ``sigma^2 kappa(s)/2`` modelled as in :func:`fit_cusp_tip`).
+
+    ``guess`` is ``(col, row, R)``: the tip and its radius [px]. Returns a :class:`LocalTipFit` (not
+    checked: see :func:`fit_local_tip`).
+    """
+    px_all = np.asarray(cols, dtype=float)
+    py_all = -np.asarray(rows, dtype=float)
+    c0, r0, R0 = guess
+    s2 = 0.5 * sigma_px ** 2
+    state = {"s": None}
+
+    def unpack(p):
+        return p[0], p[1], np.concatenate([[math.exp(p[2])], p[3:]])
+
+    def residual(p):
+        x0, y0, coef = unpack(p)
+        qx, qy = px_all - x0, py_all - y0
+
+        def curve(s):
+            return _poly_curve(s, coef)
+
+        if state["s"] is None:
+            state["s"] = _initial_s(qx, qy, curve, coef[0])
+        state["s"] = _project(qx, qy, curve, state["s"])
+        return _blurred_distance(qx, qy, state["s"], curve, s2)
+
+    p0 = np.array([c0, -r0, 0.5 * math.log(max(R0, 0.05))] + [0.0] * (degree - 1))
+    sol = optimize.least_squares(residual, p0, method="trf", x_scale="jac")
+    x0, y0, coef = unpack(sol.x)
+    r = residual(sol.x)
+    n, m = r.size, sol.x.size
+    kerr = math.nan
+    try:
+        cov = np.linalg.inv(sol.jac.T @ sol.jac) * (np.sum(r ** 2) / max(n - m, 1))
+        kerr = 2.0 / coef[0] ** 2 * math.sqrt(max(cov[2, 2], 0.0))  # d kappa = -2 kappa d log c_1
+    except np.linalg.LinAlgError:
+        pass
+    # the residuals of neighbouring edge points are correlated over about two edge widths: count
+    # independent points, not contour vertices
+    arc = float(np.sum(np.hypot(np.diff(px_all), np.diff(py_all))))
+    n_indep = max(arc / max(2.0 * sigma_px, 1.0), m + 1.0)
+    kerr *= math.sqrt(max(n / n_indep, 1.0))
+    return LocalTipFit(ok=bool(sol.success), reason="" if sol.success else f"fit failed: {sol.message}",
+                       col=float(x0), row=float(-y0), kappa_px=float(coef[0] ** -2.0),
+                       kappa_err_px=float(kerr), residual_px=float(np.sqrt(np.mean(r ** 2))),
+                       n_points=int(n))
+
+
+def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma: float,
+                      guess: tuple[float, float, float]) -> LocalTipFit:
+    """:func:`fit_local_curve` on the window of ``local_window_radii`` tip radii, at most ``max_h`` px
+    high, the radius iterated from ``guess = (col, row, R)``."""
+    rows, cols = edge.rows, edge.cols
+    i_tip = int(np.argmax(rows))
+    need = 4 * (opts.local_degree + 2)
+    R = guess[2]
+    fit = None
+    for _ in range(6):
+        window = min(opts.local_window_radii * R, max_h)
+        seg = _tip_segment(rows, cols, i_tip, window)
+        if seg.stop - seg.start < need:
+            return LocalTipFit(ok=False, reason=f"local tip fit: only {seg.stop - seg.start} edge points "
+                               f"within {window:.1f} px of the tip (need {need})", window_px=window)
+        fit = fit_local_curve(rows[seg], cols[seg], degree=opts.local_degree, sigma_px=sigma,
+                              guess=guess)
+        fit.window_px = window
+        if not (fit.ok and math.isfinite(fit.kappa_px) and fit.kappa_px > 0):
+            return LocalTipFit(ok=False, reason=fit.reason or "local tip fit: no positive curvature",
+                               n_points=fit.n_points, window_px=window)
+        R = 1.0 / fit.kappa_px
+        guess = (fit.col, fit.row, R)
+        if abs(min(opts.local_window_radii * R, max_h) - window) < 0.02 * window:
+            break
+    if not (math.isfinite(fit.kappa_err_px) and fit.kappa_err_px < fit.kappa_px):
+        return LocalTipFit(ok=False, reason=f"local tip fit: uncertainty {fit.kappa_err_px:.3g}/px not "
+                           f"below the curvature {fit.kappa_px:.3g}/px", n_points=fit.n_points,
+                           window_px=fit.window_px)
+    return fit
+
+
+def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float) -> LocalTipFit:
+    """The model-free tip curvature: :func:`fit_local_curve` on the edge near its lowest point.
+
+    The window is the part of the edge within ``local_window_radii`` tip radii above the tip (the
+    radius is iterated, from a parabola through the lowest 3 px), and at most a fraction of the depth
+    of the tip below the far field: first ``local_depth_fraction``, then larger fractions (up to 2x,
+    then 3x) as long as the curvature on the larger window agrees with every smaller window's within
+    that one's standard error (a larger window is less noisy, but beyond some height the shape of
+    the furrow, no longer that of its tip, sets the edge, and its curvature moves away). Not
+    determined (``ok`` False, with the reason) if the window holds fewer than ``4 (degree + 2)`` edge
+    points, the fit fails, or its standard error is not below the curvature.
+    """
+    rows, cols = edge.rows, edge.cols
+    i_tip = int(np.argmax(rows))
+    sigma = edge.width_px if (opts.blur_correction and math.isfinite(edge.width_px)) else 0.0
+    near = (rows[i_tip] - rows) < 3.0
+    R = math.nan
+    if np.count_nonzero(near) >= 3:
+        c2 = np.polyfit(cols[near] - cols[i_tip], rows[near], 2)[0]
+        R = 1.0 / abs(2.0 * c2) if c2 != 0 else math.nan
+    if not math.isfinite(R):
+        return LocalTipFit(ok=False, reason="local tip fit: no parabola through the lowest edge points")
+    guess = (float(cols[i_tip]), float(rows[i_tip]), R)
+    accepted: list[LocalTipFit] = []
+    for factor in (1.0, 2.0, 3.0):
+        max_h = min(factor * opts.local_depth_fraction, 1.0) * depth_px
+        if accepted and max_h <= accepted[-1].window_px * 1.05:
+            break  # the window is set by the tip radius, not by the depth
+        fit = _local_fit_capped(edge, opts, max_h, sigma, guess)
+        if not accepted:
+            if not fit.ok:
+                return fit
+        elif not (fit.ok and all(abs(fit.kappa_px - f.kappa_px) <= 0.5 * f.kappa_err_px for f in accepted)):
+            break
+        accepted.append(fit)
+        guess = (fit.col, fit.row, 1.0 / fit.kappa_px)
+    best = accepted[-1]
+    # the cubic (the cusp curve's own degree) on the same window is less noisy; it is taken where it
+    # agrees with the full degree within that one's standard error, which it keeps (the cubic's own
+    # error does not include its bias)
+    if opts.local_degree > 3:
+        seg = _tip_segment(rows, cols, i_tip, best.window_px)
+        low = fit_local_curve(rows[seg], cols[seg], degree=3, sigma_px=sigma,
+                              guess=(best.col, best.row, 1.0 / best.kappa_px))
+        if low.ok and abs(low.kappa_px - best.kappa_px) <= best.kappa_err_px \
+                and low.kappa_err_px < best.kappa_err_px:
+            low.window_px = best.window_px
+            low.kappa_err_px = best.kappa_err_px
+            return low
+    return best
+
+
 # ----------------------------------------------------------------------------------------------------
 # reference level, profile, one frame
 # ----------------------------------------------------------------------------------------------------
@@ -460,7 +645,7 @@ def edge_row_at(edge: Edge, col: float) -> float:
     return float(np.interp(col, edge.cols[order], edge.rows[order]))
 
 
-def half_profile(edge: Edge, fit: TipFit, ref_row: float, scale: float,
+def half_profile(edge: Edge, fit: "TipFit | LocalTipFit", ref_row: float, scale: float,
                  spacing_px: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """The edge as a half-profile from the tip outward [m], both halves averaged at equal arc length.
 
@@ -511,21 +696,36 @@ def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, 
         ref_row = float(np.polyval(line, col)) if reference is None else edge_row_at(reference, col)
         return FrameResult(index=index, where=where, ok=True, d=(edge.rows[i_tip] - ref_row) * scale,
                            reason=f"flat: no furrow (the lowest point lies {depth:.2f} px below the "
-                           "far field); kappa undefined", tip_col=col, tip_row=float(edge.rows[i_tip]),
+                           "far field); kappa undefined", kappa_reason="flat frame: no tip",
+                           tip_col=col, tip_row=float(edge.rows[i_tip]),
                            ref_row=ref_row, edge_width_px=edge.width_px,
                            edge=edge if keep_edge else None)
-    fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=opts.a0 * math.sqrt(ell / scale))
+    A0 = opts.a0 * math.sqrt(ell / scale)
+    fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=A0)
+    local = fit_local_tip(edge, opts, depth_px=depth)
+    tip_col, tip_row = (local.col, local.row) if local.ok else (fit.col, fit.row)
     if reference is None:
-        ref_row = float(np.polyval(line, fit.col))
+        ref_row = float(np.polyval(line, tip_col))
     else:
-        ref_row = edge_row_at(reference, fit.col)
-    d = (fit.row - ref_row) * scale
+        ref_row = edge_row_at(reference, tip_col)
+    d = (tip_row - ref_row) * scale
     ell_px = ell / scale
-    a = fit.A / math.sqrt(ell_px)
-    px, py = half_profile(edge, fit, ref_row, scale)
-    return FrameResult(index=index, where=where, ok=True, d=d, kappa=fit.kappa_px / scale,
-                       kappa_err=fit.kappa_err_px / scale, a=a, a_err=fit.A_err / math.sqrt(ell_px),
-                       tip_col=fit.col, tip_row=fit.row, ref_row=ref_row, edge_width_px=edge.width_px,
-                       fit_residual_px=fit.residual_px, fit_points=fit.n_points,
-                       window_px=fit.window_px, profile_x=px, profile_y=py,
-                       edge=edge if keep_edge else None)
+    a, a_err = fit.A / math.sqrt(ell_px), fit.A_err / math.sqrt(ell_px)
+    a_reason = ""
+    if abs(math.log(fit.A / A0)) > 7.0 - 1e-3:
+        a_reason = "cusp opening at the bound of its fit (the window does not constrain it)"
+    elif not (math.isfinite(a_err) and 0 < a_err < a):
+        a_reason = f"cusp opening not determined (a = {a:.3g} +- {a_err:.3g})"
+    if a_reason:
+        a, a_err = math.nan, math.nan
+    px, py = half_profile(edge, local if local.ok else fit, ref_row, scale)
+    return FrameResult(index=index, where=where, ok=True, d=d,
+                       kappa=local.kappa_px / scale if local.ok else math.nan,
+                       kappa_err=local.kappa_err_px / scale if local.ok else math.nan,
+                       kappa_reason=local.reason, kappa_cusp=fit.kappa_px / scale,
+                       kappa_cusp_err=fit.kappa_err_px / scale, a=a, a_err=a_err, a_reason=a_reason,
+                       tip_col=tip_col, tip_row=tip_row, ref_row=ref_row,
+                       edge_width_px=edge.width_px, fit_residual_px=fit.residual_px,
+                       fit_points=fit.n_points, window_px=fit.window_px,
+                       local_window_px=local.window_px, local_points=local.n_points,
+                       profile_x=px, profile_y=py, edge=edge if keep_edge else None)

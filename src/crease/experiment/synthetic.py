@@ -110,6 +110,27 @@ class FurrowShape:
         return self.curve(s_u)
 
 
+def dip_profile(kind: str, *, tip_radius: float, depth: float, x_max: float,
+                n: int = 20001) -> tuple[np.ndarray, np.ndarray]:
+    """A smooth symmetric furrow that is not the similarity shape: a half-profile ``(x, h)`` [m] for
+    :func:`render_shadowgraph`, with tip curvature exactly ``1/tip_radius`` and tip depth ``depth``.
+
+    ``kind``: ``"gaussian"`` (``h = -D exp(-x^2 / (2 w^2))``, ``w^2 = R D``) or ``"sech"``
+    (``h = -D sech^2(x / w)``, ``w^2 = 2 R D``). Sampled on ``n`` points from 0 to ``x_max``.
+    """
+    for name, v in (("tip_radius", tip_radius), ("depth", depth), ("x_max", x_max)):
+        if not (math.isfinite(v) and v > 0):
+            raise ConfigError(f"dip_profile: {name} must be positive and finite, got {v}")
+    x = np.linspace(0.0, x_max, n)
+    if kind == "gaussian":
+        w = math.sqrt(tip_radius * depth)
+        return x, -depth * np.exp(-0.5 * (x / w) ** 2)
+    if kind == "sech":
+        w = math.sqrt(2.0 * tip_radius * depth)
+        return x, -depth / np.cosh(np.minimum(x / w, 40.0)) ** 2
+    raise ConfigError(f"dip_profile: kind must be 'gaussian' or 'sech', got {kind!r}")
+
+
 def cusp_law_shapes(d: np.ndarray, *, k: float, d_c: float, a: float, ell: float) -> list[FurrowShape]:
     """Furrows on the paper's divergence law, eq. (1): ``kappa = k ell / (d_c - d)^2`` [SI]."""
     d = np.asarray(d, dtype=float)
