@@ -31,6 +31,7 @@ from typing import Iterator
 import numpy as np
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
 
 IMAGE_SUFFIXES = (".tif", ".tiff", ".png")
 DIRECTIONS = ("down", "up", "left", "right")
@@ -42,21 +43,21 @@ def _natural_key(name: str) -> list:
     return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", name)]
 
 
+#: Allowed image scales (micrometre per pixel).
+SCALE_UM = Range(0.0, 1e6, lo_open=True, unit="um/px")
+
+
 def check_scale(scale_um_per_px: float) -> float:
     """Validate a scale in micrometre per pixel and return it in metre per pixel.
 
     Raises
     ------
     ConfigError
-        If the scale is not a positive finite number (``--scale``: must be > 0 um/px).
+        If the scale is not a number in ``SCALE_UM`` (``--scale: must be a number in (0, 1e+06]
+        um/px``).
     """
-    try:
-        s = float(scale_um_per_px)
-    except (TypeError, ValueError):
-        raise ConfigError(f"--scale: expected a number of micrometres per pixel, got {scale_um_per_px!r}") from None
-    if not (math.isfinite(s) and s > 0):
-        raise ConfigError(f"--scale: must be a positive number of micrometres per pixel, got {s:g}")
-    return s * 1e-6
+    SCALE_UM.check("--scale", scale_um_per_px)
+    return float(scale_um_per_px) * 1e-6
 
 
 def check_direction(down: str) -> str:

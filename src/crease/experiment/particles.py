@@ -44,6 +44,16 @@ import numpy as np
 from scipy import optimize
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
+
+#: Allowed values of the options (the command line checks the same).
+DIAMETER = Range(3, 101, unit="px (odd)", integer=True)
+SEPARATION = Range(0.0, 1000.0, lo_open=True, unit="px")
+MINMASS = Range(0.0, 1e15)
+SEARCH_RANGE = Range(0.0, 200.0, lo_open=True, unit="px")
+MEMORY = Range(0, 1000, unit="frames", integer=True)
+FRAME_INDEX = Range(0, 10 ** 7, integer=True)
+COLUMN = Range(0.0, 1e6, unit="px")
 
 
 @dataclass(frozen=True)
@@ -64,14 +74,24 @@ class ParticleOptions:
     wedge_tolerance: float = 0.03  # m < 2 - this at T: an open wedge, no contact
 
     def __post_init__(self):
-        if int(self.diameter) != self.diameter or self.diameter < 3 or self.diameter % 2 == 0:
+        DIAMETER.check("--diameter", self.diameter)
+        if int(self.diameter) % 2 == 0:
             raise ConfigError(f"--diameter: must be an odd number of pixels >= 3, got {self.diameter}")
-        if not (math.isfinite(self.search_range) and self.search_range > 0):
-            raise ConfigError(f"--search-range: must be > 0 px, got {self.search_range}")
-        if self.memory < 0:
-            raise ConfigError(f"--memory: must be >= 0 frames, got {self.memory}")
-        if self.reference_frame < 0:
-            raise ConfigError(f"--reference-frame: must be >= 0, got {self.reference_frame}")
+        if self.separation is not None:
+            SEPARATION.check("--separation", self.separation)
+        if self.minmass is not None:
+            MINMASS.check("--minmass", self.minmass)
+        SEARCH_RANGE.check("--search-range", self.search_range)
+        MEMORY.check("--memory", self.memory)
+        FRAME_INDEX.check("--reference-frame", self.reference_frame)
+        if self.axis_col is not None:
+            COLUMN.check("--axis", self.axis_col)
+        for name in ("fit_radius_px", "strip_px"):
+            if getattr(self, name) is not None:
+                SEPARATION.check(name, getattr(self, name))
+        Range(0.0, 1e3, lo_open=True, unit="px").check("max_fold_rms_px", self.max_fold_rms_px)
+        Range(0.0, 1.0).check("wedge_tolerance", self.wedge_tolerance)
+        Range(0.0, 100.0).check("percentile", self.percentile)
 
 
 # ----------------------------------------------------------------------------------------------------

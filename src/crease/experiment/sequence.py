@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
 from crease.experiment import images
 from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
 from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge, \
@@ -36,6 +37,9 @@ from crease.io import RunDirectory, read_dataset, versions, write_dataset_atomic
 log = logging.getLogger(__name__)
 
 DEFAULT_ELL_MM = 1.0
+#: Allowed values of the options (the command line checks the same).
+ELL_MM = Range(0.0, 1e6, lo_open=True, unit="mm")
+WORKERS = Range(1, 64, integer=True)
 REFERENCES = ("auto", "far-field", "first")
 GEOMETRIES = ("plane", "axisym")
 
@@ -58,15 +62,7 @@ def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: st
     images.check_direction(down)
     if geometry not in GEOMETRIES:
         raise ConfigError(f"--geometry: must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
-    if ell_mm is None:
-        ell = DEFAULT_ELL_MM * 1e-3
-    else:
-        try:
-            ell = float(ell_mm) * 1e-3
-        except (TypeError, ValueError):
-            raise ConfigError(f"--ell: expected a length in mm, got {ell_mm!r}") from None
-        if not (math.isfinite(ell) and ell > 0):
-            raise ConfigError(f"--ell: must be a positive length in mm, got {ell_mm}")
+    ell = DEFAULT_ELL_MM * 1e-3 if ell_mm is None else float(ELL_MM.check("--ell", ell_mm)) * 1e-3
     return scale, ell
 
 
@@ -205,8 +201,7 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     scale, ell = _check_common(scale_um, down, ell_mm, geometry)
     if reference not in REFERENCES:
         raise ConfigError(f"--reference: must be one of {', '.join(REFERENCES)}, got {reference!r}")
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ConfigError(f"--workers: must be an integer >= 1, got {workers!r}")
+    WORKERS.check("--workers", workers)
     seq = images.open_sequence(path)
     refs = seq.refs if frames is None else seq.refs[frames]
     if not refs:

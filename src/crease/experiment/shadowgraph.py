@@ -45,10 +45,15 @@ from scipy import ndimage as ndi
 from scipy import optimize, special
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
 
 C3 = 2.0 ** 1.5  # x = eps s + s^3 / (C3 A)
 #: A frame whose lowest edge point lies less than this below the far field is flat (no furrow).
 FLAT_DEPTH_PX = 2.0
+#: Allowed values of the options (the command line checks the same).
+SMOOTH = Range(0.0, 20.0, unit="px")
+BLUR = Range(0.0, 20.0, unit="px")
+WINDOW = Range(0.0, 1000.0, lo_open=True, unit="tip radii")
 
 
 @dataclass(frozen=True)
@@ -79,12 +84,12 @@ class ShadowgraphOptions:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ConfigError(f"shadowgraph option {name}: must be positive, got {v}")
-        if not (math.isfinite(self.smooth_px) and self.smooth_px >= 0):
-            raise ConfigError(f"--smooth: must be >= 0 px, got {self.smooth_px}")
+        SMOOTH.check("--smooth", self.smooth_px)
+        WINDOW.check("--window", self.window_radii)
         if self.far_field_fraction >= 0.5:
             raise ConfigError("far_field_fraction: must be below 0.5")
-        if self.blur_px is not None and not (math.isfinite(self.blur_px) and self.blur_px >= 0):
-            raise ConfigError(f"--blur: must be >= 0 px, got {self.blur_px}")
+        if self.blur_px is not None:
+            BLUR.check("--blur", self.blur_px)
 
 
 @dataclass

@@ -43,9 +43,31 @@ import numpy as np
 from scipy import ndimage as ndi
 
 from crease.errors import ConfigError
+from crease.experiment.checks import Range, check_output_folder
 
 SQRT2 = math.sqrt(2.0)
 FLATTEN_POWER = 8.0
+
+#: Allowed values of the rendering parameters (the command line checks the same).
+SIZE = Range(32, 8192, unit="px", integer=True)
+FRAMES = Range(1, 10000, integer=True)
+BLUR = Range(0.0, 20.0, unit="px")
+SNR = Range(0.0, 1e6, lo_open=True)
+SPACING = Range(2.0, 1000.0, unit="px")
+SEED = Range(0, 2 ** 63 - 1, integer=True)
+
+
+def _start_sequence(out, shape, n_frames: int, snr: float, seed: int):
+    """Check what every synthetic sequence needs (frame size, count, SNR, seed, a writable output
+    folder), then make the folder: ``(out, (rows, cols), rng)``."""
+    for v in shape:
+        SIZE.check("--size", v)
+    FRAMES.check("--frames", n_frames)
+    SNR.check("--snr", snr)
+    SEED.check("--seed", seed)
+    out = check_output_folder(out)
+    out.mkdir(exist_ok=True)
+    return out, (int(shape[0]), int(shape[1])), np.random.default_rng(seed)
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -177,10 +199,13 @@ def expose(frac: np.ndarray, *, blur_px: float = 1.5, snr: float = 20.0, levels=
     """Turn a gel-fraction map into a camera image: grey levels, blur, noise, quantisation.
 
     ``levels`` are the fractions of full scale of (gel, air); ``snr = |I_air - I_gel| / sigma``
-    (``inf`` for no noise).
+    (``inf`` for no noise; otherwise in :data:`SNR`); ``blur_px`` in :data:`BLUR`.
     """
     if bit_depth not in (8, 16):
         raise ConfigError(f"bit_depth: must be 8 or 16, got {bit_depth}")
+    BLUR.check("blur_px", blur_px)
+    if snr != math.inf:  # inf: no noise
+        SNR.check("snr", snr)
     rng = rng if rng is not None else np.random.default_rng(0)
     full = 255.0 if bit_depth == 8 else 65535.0
     gel, air = levels
@@ -335,9 +360,8 @@ def write_shadowgraph_sequence(out: Path | str, shapes: Sequence[FurrowShape | N
 
     from crease.io import write_dataset_atomic, write_json_atomic
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    rng = np.random.default_rng(seed)
+    BLUR.check("--blur", blur_px)
+    out, shape, rng = _start_sequence(out, shape, len(shapes), snr, seed)
     truths: list[ShadowgraphTruth] = []
 
     def frames():
@@ -542,10 +566,8 @@ def write_particle_sequence(out: Path | str, fields: Sequence[Callable], *,
 
     from crease.io import write_dataset_atomic, write_json_atomic
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    rng = np.random.default_rng(seed)
-    H, W = shape
+    SPACING.check("--spacing", spacing)
+    out, (H, W), rng = _start_sequence(out, shape, len(fields), snr, seed)
     row0, col0 = origin if origin is not None else (0.4 * H + 0.21, (W - 1) / 2 + 0.3)
     X, Y = seed_particles(0, 0, spacing=spacing, rng=rng, x_range=(-1.5 * W, 1.5 * W),
                           y_range=(-1.5 * H - row0, -0.05 * spacing))

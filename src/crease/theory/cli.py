@@ -1,8 +1,9 @@
 """``crease theory ...``: the cusp exponents and the similarity function from the command line.
 
-Thin: options are checked here (one-line errors naming the option and its range, exit code 2), the
-work is done by :mod:`crease.theory`. Outputs follow the run-directory contract: ``summary.json``
-(written atomically) and ``figures/*.png``.
+Thin: options are checked where they are declared, before any work (one line ``error: ...`` on stderr
+naming the option and its range, exit code 2; ``--out`` must be a writable folder whose parent
+exists), the work is done by :mod:`crease.theory`. Outputs follow the run-directory contract:
+``summary.json`` (written atomically) and ``figures/*.png``.
 """
 
 from __future__ import annotations
@@ -17,16 +18,23 @@ from pathlib import Path
 import numpy as np
 import typer
 
+from crease.experiment.checks import Range
+from crease.experiment.cli_options import OneLineCommand, in_range, output_folder
+from crease.experiment.cli_options import fail as _fail
+
 app = typer.Typer(help="Theory: cusp exponents (linearised analysis near C) and the similarity function.",
                   no_args_is_help=True)
 
 _FIGURE_STRETCHES = (0.6, 1.0, 1.5, 2.0)
 
-
-def _fail(message: str) -> None:
-    """Print a one-line error to stderr and exit with status 2 (usage error)."""
-    typer.echo(f"Error: {message}", err=True)
-    raise typer.Exit(2)
+#: Stretches where the cusp determinant is computed to round-off: outside it the quadrature of I_1,
+#: I_2 fails (below 0.2 and above 5, measured) or takes minutes, and zeros go missing (at 8). The
+#: range is the same in both conventions (one is the inverse of the other).
+STRETCH = Range(0.2, 5.0)
+#: The search for zeros of D costs about 0.1 s per unit of alpha.
+ALPHA_MAX = Range(0.0, 20.0, lo_open=True)
+OPENING = Range(0.0, 1e3, lo_open=True)
+EPS = Range(0.0, 100.0)
 
 
 def _write_json_atomic(path: Path, payload: dict) -> None:
@@ -67,11 +75,14 @@ def _pyplot():
     return plt
 
 
-@app.command("exponents")
+@app.command("exponents", cls=OneLineCommand)
 def exponents_command(
-    stretch: float = typer.Option(..., "--stretch", help="Stretch lambda near C (see --convention); > 0."),
-    alpha_max: float = typer.Option(4.0, "--alpha-max", help="Search zeros of D in (0, alpha-max]; > 0."),
-    out: Path = typer.Option(..., "--out", help="Output directory (summary.json, figures/)."),
+    stretch: float = typer.Option(..., "--stretch", help="Stretch lambda near C (see --convention); "
+                                  "0.2 to 5.", callback=in_range(STRETCH)),
+    alpha_max: float = typer.Option(4.0, "--alpha-max", help="Search zeros of D in (0, alpha-max]; "
+                                    "at most 20.", callback=in_range(ALPHA_MAX)),
+    out: Path = typer.Option(..., "--out", help="Output directory (summary.json, figures/).",
+                             callback=output_folder()),
     convention: str = typer.Option(
         "paper", "--convention",
         help="'paper': lambda as in the paper's g (stretch 1/lambda along the cusp line); "
@@ -82,12 +93,8 @@ def exponents_command(
     from crease.errors import ConfigError
     from crease.theory import exponents as ex
 
-    if not np.isfinite(stretch) or stretch <= 0.0:
-        _fail(f"--stretch must be a number > 0 (got {stretch})")
-    if not np.isfinite(alpha_max) or alpha_max <= 0.0:
-        _fail(f"--alpha-max must be a number > 0 (got {alpha_max})")
     if convention not in ("paper", "map"):
-        _fail(f"--convention must be 'paper' or 'map' (got {convention!r})")
+        _fail(f"--convention: must be 'paper' or 'map', got {convention!r}")
     lam = ex.paper_stretch(stretch, convention)  # type: ignore[arg-type]
     lam_biot = ex.biot_stretch("paper")
     if abs(lam / lam_biot - 1.0) < 1e-9:
@@ -104,7 +111,7 @@ def exponents_command(
     identity = [abs(ex.i1_identity_residual(a, lam)) for a in np.linspace(0.13, alpha_max, 17)]
     elapsed = time.perf_counter() - t0
 
-    out.mkdir(parents=True, exist_ok=True)
+    out.mkdir(exist_ok=True)
     fig_dir = out / "figures"
     fig_dir.mkdir(exist_ok=True)
     figure = fig_dir / "determinant.png"
@@ -159,23 +166,21 @@ def _plot_determinant(path: Path, lam: float, alpha_max: float) -> None:
     plt.close(fig)
 
 
-@app.command("similarity")
+@app.command("similarity", cls=OneLineCommand)
 def similarity_command(
-    a: float = typer.Option(..., "--a", help="Opening parameter a of the cusp y = (a x)^(2/3); > 0."),
-    out: Path = typer.Option(Path("theory-similarity"), "--out", help="Output directory."),
+    a: float = typer.Option(..., "--a", help="Opening parameter a of the cusp y = (a x)^(2/3); > 0.",
+                            callback=in_range(OPENING)),
+    out: Path = typer.Option(Path("theory-similarity"), "--out", help="Output directory.",
+                             callback=output_folder()),
     eps: list[float] = typer.Option([0.25, 0.5, 1.0], "--eps",
-                                    help="Values of eps for the parametric curves (repeatable); >= 0."),
+                                    help="Values of eps for the parametric curves (repeatable); >= 0.",
+                                    callback=in_range(EPS)),
 ) -> None:
     """Draw the similarity function Phi(xi; a) with its limits and the parametric curves for several eps."""
     from crease.theory import similarity as sim
 
-    if not np.isfinite(a) or a <= 0.0:
-        _fail(f"--a must be a number > 0 (got {a})")
-    if any((not np.isfinite(e)) or e < 0.0 for e in eps):
-        _fail(f"--eps values must be numbers >= 0 (got {list(eps)})")
-
     plt = _pyplot()
-    out.mkdir(parents=True, exist_ok=True)
+    out.mkdir(exist_ok=True)
     fig_dir = out / "figures"
     fig_dir.mkdir(exist_ok=True)
     figure = fig_dir / "similarity.png"

@@ -1,0 +1,75 @@
+"""Option callbacks and the command class of ``crease analyze|synth|theory``: every bad option is one
+line ``error: <message>`` on stderr and exit status 2, before any work.
+
+The checks are those of :mod:`crease.experiment.checks` (the library's own), run while click parses
+the options; click's own usage errors (a missing option, ``--frames nan``) are shortened to one line
+by :class:`OneLineCommand`.
+"""
+
+from __future__ import annotations
+
+import typer
+from typer.core import TyperCommand
+
+from crease.errors import ConfigError
+from crease.experiment.checks import Range, check_output_folder
+
+
+def _usage_errors() -> tuple[type, ...]:
+    """The usage-error classes of the click that typer runs on (its own copy in newer typer)."""
+    out = []
+    for module in ("typer._click.exceptions", "click.exceptions"):
+        try:
+            out.append(__import__(module, fromlist=["UsageError"]).UsageError)
+        except (ImportError, AttributeError):
+            pass
+    return tuple(out)
+
+
+_USAGE_ERRORS = _usage_errors()
+
+
+class OneLineCommand(TyperCommand):
+    """A typer command whose usage errors are one line ``error: ...`` (exit status 2)."""
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        try:
+            return super().make_context(info_name, args, parent=parent, **extra)
+        except _USAGE_ERRORS as exc:
+            typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
+            raise typer.Exit(2) from None
+
+
+def fail(exc: Exception) -> None:
+    """Print ``error: <exc>`` (one line) on stderr and exit with status 2."""
+    typer.echo(f"error: {' '.join(str(exc).split())}", err=True)
+    raise typer.Exit(2)
+
+
+def option_check(check):
+    """A typer option callback running ``check(option_name, value)`` on a given value (not on
+    ``None``; each of a repeated option's values); a :class:`ConfigError` becomes ``error: <message>``
+    on stderr and exit status 2."""
+
+    def callback(ctx: typer.Context, param: typer.CallbackParam, value):
+        if value is None or ctx.resilient_parsing:
+            return value
+        name = max(param.opts, key=len) if param.opts else param.name
+        try:
+            for v in value if isinstance(value, (list, tuple)) else [value]:
+                check(name, v)
+        except ConfigError as exc:
+            fail(exc)
+        return value
+
+    return callback
+
+
+def in_range(rng: Range):
+    """Option callback: the value must lie in ``rng``."""
+    return option_check(rng.check)
+
+
+def output_folder():
+    """Option callback: the value must be a writable output folder (:func:`check_output_folder`)."""
+    return option_check(lambda name, value: check_output_folder(value, name))
