@@ -10,7 +10,10 @@ Frame order
 -----------
 A folder's frames are its ``.tif``, ``.tiff`` and ``.png`` files in *file-name order*, comparing runs of
 digits as numbers (``img2.png`` before ``img10.png``; zero-padded names sort the same either way).
-Hidden files (``.name``) are ignored. A multi-page TIFF contributes one frame per page.
+Hidden files (``.name``) are ignored. A multi-page TIFF contributes one frame per page; a stack that
+declares more frames than it holds (tifffile's or ImageJ's description), or whose last page's data runs
+past the end of the file, is refused (:class:`DamagedStackError`, naming the unreadable frames). A
+sequence has one frame size (:func:`check_frame_sizes`, from the file headers).
 
 Orientation
 -----------
@@ -22,8 +25,9 @@ oriented frames (column = horizontal coordinate, row = depth).
 
 from __future__ import annotations
 
-import math
+import logging
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -144,16 +148,71 @@ class ImageSequence:
         return [str(r.file) for r in self.refs]
 
 
+class DamagedStackError(ImageError):
+    """A TIFF stack declares more frames than it holds, or a frame's data runs past the end of the file."""
+
+
+@contextmanager
+def _quiet_tifffile():
+    """tifffile logs a warning per broken page offset; the error raised here says it in one line."""
+    logger = logging.getLogger("tifffile")
+    level = logger.level
+    logger.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+def _declared_frames(tf, n_pages: int) -> int:
+    """The number of frames a TIFF's own metadata declares (tifffile's shaped or ImageJ description);
+    the number of pages found if it declares none."""
+    page = tf.pages[0]
+    per_page = int(np.prod(page.shape)) if page.shape else 1
+    if tf.is_shaped and tf.shaped_metadata and "shape" in tf.shaped_metadata[0]:
+        total = int(np.prod(tf.shaped_metadata[0]["shape"]))
+        return max(n_pages, total // max(per_page, 1))
+    if tf.is_imagej and tf.imagej_metadata and "images" in tf.imagej_metadata:
+        return max(n_pages, int(tf.imagej_metadata["images"]))
+    return n_pages
+
+
+def _frame_list(frames: list[int]) -> str:
+    """``1, 2, 5`` or ``1-5`` (a run), at most a few named."""
+    if len(frames) > 2 and frames == list(range(frames[0], frames[-1] + 1)):
+        return f"{frames[0]}-{frames[-1]}"
+    return ", ".join(str(f) for f in frames[:8]) + (", ..." if len(frames) > 8 else "")
+
+
 def _tiff_pages(path: Path) -> int:
+    """Number of frames of a TIFF file, checked against what the file declares and holds.
+
+    Raises
+    ------
+    ImageError
+        The file cannot be opened as a TIFF.
+    DamagedStackError
+        A truncated or damaged stack: it declares more frames than it has pages, or a page's data runs
+        past the end of the file (the message names the unreadable frames).
+    """
     import tifffile
 
+    size = path.stat().st_size
     try:
-        with tifffile.TiffFile(path) as tf:
+        with _quiet_tifffile(), tifffile.TiffFile(path) as tf:
             n = len(tf.pages)
+            declared = _declared_frames(tf, n) if n else 0
+            cut = [i for i, page in enumerate(tf.pages)
+                   if any(o + c > size for o, c in zip(page.dataoffsets, page.databytecounts))]
     except Exception as exc:  # tifffile raises many types for broken files
         raise ImageError(f"{path}, frame 0: cannot read TIFF ({type(exc).__name__}: {exc})") from None
     if n == 0:
         raise ImageError(f"{path}, frame 0: cannot read TIFF (no readable image page)")
+    bad = sorted(set(cut) | set(range(n, declared)))
+    if bad:
+        raise DamagedStackError(f"{path}: truncated or damaged TIFF stack: {declared} frames declared, "
+                                f"frame{'s' if len(bad) > 1 else ''} {_frame_list(bad)} unreadable "
+                                f"(the file ends at byte {size})")
     return n
 
 
@@ -171,7 +230,7 @@ def read_frame(ref: FrameRef) -> np.ndarray:
         if suffix in (".tif", ".tiff"):
             import tifffile
 
-            with tifffile.TiffFile(ref.file) as tf:
+            with _quiet_tifffile(), tifffile.TiffFile(ref.file) as tf:
                 arr = tf.pages[ref.page or 0].asarray()
         else:
             import imageio.v3 as iio
@@ -192,7 +251,8 @@ def open_sequence(path: Path | str) -> ImageSequence:
     ------
     ImageError
         If ``path`` does not exist, is not an image, or a folder holds no image files, or a TIFF file
-        cannot be opened (the message names the file).
+        cannot be opened (the message names the file); :class:`DamagedStackError` if a TIFF stack is
+        truncated or damaged (it names the unreadable frames: no stack is analysed as fewer frames).
     """
     p = Path(path)
     if not p.exists():
@@ -207,6 +267,8 @@ def open_sequence(path: Path | str) -> ImageSequence:
             if f.suffix.lower() in (".tif", ".tiff"):
                 try:
                     n = _tiff_pages(f)
+                except DamagedStackError:
+                    raise
                 except ImageError:
                     n = 1  # an unreadable file is one (bad) frame; reading it reports the error
                 for page in range(n):
@@ -221,6 +283,55 @@ def open_sequence(path: Path | str) -> ImageSequence:
         n = _tiff_pages(p)
         return ImageSequence([FrameRef(i, p, i if n > 1 else None) for i in range(n)], p)
     return ImageSequence([FrameRef(0, p)], p)
+
+
+def frame_size(ref: FrameRef) -> tuple[int, int]:
+    """``(rows, columns)`` of a frame from its file's header, without decoding the pixels."""
+    where = ref.describe()
+    try:
+        if ref.file.suffix.lower() in (".tif", ".tiff"):
+            import tifffile
+
+            with _quiet_tifffile(), tifffile.TiffFile(ref.file) as tf:
+                page = tf.pages[ref.page or 0]
+                return int(page.imagelength), int(page.imagewidth)
+        from PIL import Image
+
+        with Image.open(ref.file) as im:
+            return int(im.size[1]), int(im.size[0])
+    except Exception as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else ""
+        raise ImageError(f"{where}: cannot read image ({type(exc).__name__}: {msg})") from None
+
+
+def check_frame_sizes(seq: ImageSequence) -> tuple[int, int]:
+    """The one frame size of a sequence (from the headers); unreadable frames are left to the reading.
+
+    Raises
+    ------
+    ImageError
+        If the frames have different sizes: the message gives the size of most frames and names the
+        others (one line).
+    """
+    sizes: dict[int, tuple[int, int]] = {}
+    for ref in seq.refs:
+        try:
+            sizes[ref.index] = frame_size(ref)
+        except ImageError:
+            continue
+    if not sizes:
+        return (0, 0)
+    values = list(sizes.values())
+    common = max(set(values), key=values.count)
+    odd = [i for i, v in sizes.items() if v != common]
+    if odd:
+        shown = sorted({sizes[i] for i in odd})[:3]
+        raise ImageError(f"{seq.source}: frames of different sizes: {len(values) - len(odd)} frames are "
+                         f"{common[0]}x{common[1]} px, frame{'s' if len(odd) > 1 else ''} "
+                         f"{_frame_list(odd)} {'are' if len(odd) > 1 else 'is'} "
+                         f"{', '.join(f'{r}x{c}' for r, c in shown)} px (one size per sequence: "
+                         "leave the odd frames out)")
+    return common
 
 
 def write_tiff_stack(path: Path | str, frames, *, compression: str | None = None) -> None:

@@ -203,6 +203,7 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
         raise ConfigError(f"--reference: must be one of {', '.join(REFERENCES)}, got {reference!r}")
     WORKERS.check("--workers", workers)
     seq = images.open_sequence(path)
+    images.check_frame_sizes(seq)
     refs = seq.refs if frames is None else seq.refs[frames]
     if not refs:
         raise ImageError(f"{seq.source}: no frames selected")
@@ -321,6 +322,7 @@ def analyse_particles(path: Path | str, *, scale_um: float, out: Path | str, dow
     opts = opts or ParticleOptions()
     scale, ell = _check_common(scale_um, down, ell_mm, geometry)
     seq = images.open_sequence(path)
+    images.check_frame_sizes(seq)
     shadow = None
     if shadowgraph_run is not None:
         srd = RunDirectory(Path(shadowgraph_run))
