@@ -45,7 +45,8 @@ def analysed(synthetic, tmp_path_factory):
 
 def test_run_directory_format(analysed, synthetic):
     run = analysed.run
-    for f in ("config.toml", "branch.nc", "summary.json", "figures/curvature.png", "figures/profiles.png"):
+    for f in ("config.toml", "branch.nc", "summary.json", "figures/curvature.png", "figures/profiles.png",
+              "figures/laws.png"):
         assert (run.path / f).exists(), f
     ds = read_dataset(run.branch)
     assert ds.sizes["step"] == len(synthetic[1]["frames"])

@@ -11,7 +11,6 @@ stderr as ``error: ...`` and exits with code 2, before any ``summary.json`` is w
 from __future__ import annotations
 
 import logging
-import math
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator, Optional
@@ -53,6 +52,19 @@ def _progress(total: int, label: str, enabled: bool) -> Iterator:
                   console=Console(stderr=True), transient=False) as bar:
         task = bar.add_task(label, total=total)
         yield lambda _i: bar.advance(task)
+
+
+def _echo_laws(fits: dict, which: tuple[str, ...]) -> None:
+    """The fitted laws, each its values or "not determined (reason)"."""
+    from crease.experiment.sequence import law_labels
+
+    if "error" in fits:
+        typer.echo(f"fits: not made ({fits['error']})")
+        return
+    labels = law_labels(fits)
+    for key in which:
+        if key in labels:
+            typer.echo(labels[key])
 
 
 def _count(path: Path) -> int:
@@ -114,10 +126,7 @@ def analyze_shadowgraph(
     typer.echo(f"{fr['analysed']} of {fr['total']} frames analysed; {len(fr['rejected'])} rejected")
     for r in fr["rejected"]:
         typer.echo(f"  rejected: {r['reason']}")
-    c = s["fits"].get("curvature", {})
-    if c and c.get("k") is not None and math.isfinite(float(c.get("k") or math.nan)):
-        typer.echo(f"kappa ell = k ((d_c - d)/ell)^-n: n = {c['exponent']:.3g}, k = {c['k']:.4g}, "
-                   f"d_c/ell = {c['d_c']:.4g}")
+    _echo_laws(s["fits"], ("curvature", "curvature_n2", "similarity"))
     typer.echo(f"results: {res.run.path}/ (branch.nc, summary.json, figures/)")
 
 
@@ -177,6 +186,7 @@ def analyze_particles(
                f"{len(fr['rejected'])} rejected")
     for r in fr["rejected"]:
         typer.echo(f"  rejected: {r['reason']}")
+    _echo_laws(s["fits"], ("fold_length",))
     typer.echo(f"results: {res.run.path}/ (branch.nc, tracks.nc, displacement.nc, summary.json)")
 
 

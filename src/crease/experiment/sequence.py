@@ -27,6 +27,7 @@ import xarray as xr
 
 from crease.errors import ConfigError, ImageError
 from crease.experiment.checks import Range
+from crease.experiment.honest import describe, honest_fits
 from crease.experiment import images
 from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
 from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge, \
@@ -67,23 +68,120 @@ def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: st
 
 
 def _fits(ds: xr.Dataset) -> dict:
+    """The fits of :func:`crease.analysis.analyse_branch`, every undetermined value null with a
+    reason (:func:`crease.experiment.honest.honest_fits`)."""
     from crease.analysis import analyse_branch
 
     try:
-        return analyse_branch(ds)
+        fits = analyse_branch(ds)
     except Exception as exc:  # a fit that cannot run must not lose the measured branch
         log.warning("fits failed: %s", exc)
         return {"error": f"{type(exc).__name__}: {exc}"}
+    return honest_fits(fits, ds)
 
 
-def _figures(run: RunDirectory) -> list[str]:
+def _figures(run: RunDirectory, ds: xr.Dataset, fits: dict) -> list[str]:
+    made = []
     try:
         from crease.plots import make_figures
 
-        return [str(p.relative_to(run.path)) for p in make_figures(run.path)]
+        made += [str(p.relative_to(run.path)) for p in make_figures(run.path)]
     except Exception as exc:  # figures are remade from the files; never fail the run for them
         log.warning("figures failed: %s", exc)
-        return []
+    try:
+        made.append(str(laws_figure(ds, fits, run.figures / "laws.png").relative_to(run.path)))
+    except Exception as exc:
+        log.warning("figure laws.png failed: %s", exc)
+    return made
+
+
+def law_labels(fits: dict) -> dict[str, str]:
+    """One line per law of an experiment's fits: its values, or ``not determined (reason)``."""
+    c = fits.get("curvature") or {}
+    out = {"curvature": describe(c, "kappa ell = k ((d_c - d)/ell)^-n", lambda f: (
+               f"n = {f['exponent']:.3g} +- {f['exponent_err']:.2g}, k = {f['k']:.4g}, "
+               f"d_c/ell = {f['d_c']:.4g} +- {f['d_c_err']:.2g}")),
+           "curvature_n2": describe(c, "n = 2", lambda f: (
+               f"k = {f['k_fixed_exponent']:.4g}, d_c/ell = {f['d_c_fixed_exponent']:.4g}"),
+               reason_key="reason_fixed_exponent", needed="k_fixed_exponent"),
+           "similarity": describe(fits.get("similarity"), "similarity shape", lambda f: (
+               f"a = {f['a']:.3g} +- {f['a_err']:.2g}"))}
+    if "fold_length" in fits:
+        out["fold_length"] = describe(fits["fold_length"], "L = c sqrt(ell (d - d0))", lambda f: (
+            f"c = {f['c']:.3g} +- {f['c_err']:.2g}, d0/ell = {f['d0']:.4g} +- {f['d0_err']:.2g}"))
+    return out
+
+
+def laws_figure(ds: xr.Dataset, fits: dict, path: Path) -> Path:
+    """Save :func:`build_laws_figure` as a PNG (atomically) at ``path``."""
+    from crease.io import _atomic_write
+
+    fig = build_laws_figure(ds, fits)
+    _atomic_write(Path(path), lambda tmp: fig.savefig(tmp, format="png", dpi=130))
+    return Path(path)
+
+
+def build_laws_figure(ds: xr.Dataset, fits: dict):
+    """The measured tip curvature (model-free, and the cusp-shape fit beside it) and, with particles,
+    the fold length against ``d``, each law's fit drawn where it is determined and written as
+    "not determined (reason)" where it is not (a matplotlib Figure)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from crease.plots import divergence_law, fold_law
+
+    import textwrap
+
+    ell = float(ds.attrs.get("ell", DEFAULT_ELL_MM * 1e-3))
+    d = ds["d"].values / ell
+    labels = law_labels(fits)
+    kap = ds["kappa"].values * ell
+    ok = np.isfinite(d) & np.isfinite(kap)
+    has_fold = "fold_length" in fits
+    panels = (["curvature"] if ok.any() or not has_fold else []) + (["fold"] if has_fold else [])
+    fig = Figure(figsize=(6.4 * len(panels), 4.8))
+    FigureCanvasAgg(fig)
+    axes = dict(zip(panels, fig.subplots(1, len(panels), squeeze=False)[0]))
+
+    def title(ax, letter, *lines):
+        text = "\n".join(textwrap.fill(line, 80) for line in lines)
+        ax.set_title(f"({letter}) {text}", fontsize=7, loc="left")
+
+    if "curvature" in axes:
+        ax = axes["curvature"]
+        err = ds["kappa_err"].values * ell if "kappa_err" in ds else np.zeros_like(kap)
+        ax.errorbar(d[ok], kap[ok], yerr=np.nan_to_num(err[ok]), fmt="o", ms=3,
+                    label="kappa (local fit at the tip)")
+        if "kappa_cusp" in ds:
+            kc = ds["kappa_cusp"].values * ell
+            okc = np.isfinite(d) & np.isfinite(kc)
+            ax.plot(d[okc], kc[okc], "x", ms=4, label="kappa of the cusp-shape fit")
+        c = fits.get("curvature") or {}
+        if ok.any() and c.get("k") is not None:
+            dd = np.linspace(np.min(d[ok]), np.max(d[ok]), 200)
+            ax.plot(dd, divergence_law(dd, c["k"], c["d_c"], c["exponent"]), "-", lw=1,
+                    label="law, n free")
+        if ok.any():
+            ax.set_yscale("log")
+        ax.set_xlabel("d / ell")
+        ax.set_ylabel("kappa ell")
+        title(ax, "a", labels["curvature"], labels["curvature_n2"])
+        ax.legend(fontsize=7, loc="best")
+    if "fold" in axes:
+        ax = axes["fold"]
+        L = ds["fold_length"].values / ell
+        okL = np.isfinite(d) & np.isfinite(L) & (L > 0)
+        ax.plot(d[okL], L[okL], "o", ms=3, label="fold length")
+        f = fits.get("fold_length") or {}
+        if okL.any() and f.get("c") is not None:
+            dd = np.linspace(max(f["d0"], np.min(d[okL]) - 0.1), np.max(d[okL]), 200)
+            ax.plot(dd, fold_law(dd, f["c"], f["d0"]), "-", lw=1, label="law")
+        ax.set_xlabel("d / ell")
+        ax.set_ylabel("L / ell")
+        title(ax, "b" if "curvature" in axes else "a", labels["fold_length"])
+        ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -132,6 +230,8 @@ def shadowgraph_branch(results: list[FrameResult], *, files: list[str], scale: f
                                                        "shape fit"}),
             "kappa_cusp_err": ("step", col("kappa_cusp_err"), {"units": "1/m",
                                                                "long_name": "standard error"}),
+            "kappa_cusp_reason": ("step", np.array([r.kappa_cusp_reason for r in results],
+                                                   dtype=object)),
             "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the shape fit "
                                      "(lengths in ell; NaN: not determined, see a_reason)"}),
             "a_reason": ("step", np.array([r.a_reason for r in results], dtype=object)),
@@ -295,7 +395,7 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     }
     write_json_atomic(run.summary, summary)
     if figures:
-        summary["figures"] = _figures(run)
+        summary["figures"] = _figures(run, ds, fits)
     return RunResult(run=run, branch=ds, summary=summary)
 
 
@@ -454,7 +554,7 @@ def analyse_particles(path: Path | str, *, scale_um: float, out: Path | str, dow
     }
     write_json_atomic(run.summary, summary)
     if figures:
-        summary["figures"] = _figures(run)
+        summary["figures"] = _figures(run, ds, fits)
     return RunResult(run=run, branch=ds, summary=summary)
 
 
@@ -493,8 +593,11 @@ def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[st
         if "a" in ds:
             a_values.append(np.nanmedian(ds["a"].values))
     xi = np.linspace(0, analysis.XI_MAX, 200)
-    for a in [v for v in a_values if np.isfinite(v)][:1]:
+    determined = [v for v in a_values if np.isfinite(v)]
+    for a in determined[:1]:
         ax2.plot(xi, similarity_function(xi, a), "r-", lw=1, label=f"Phi, a = {a:.3g}")
+    if not determined:
+        ax2.text(0.02, 0.98, "Phi: a not determined", transform=ax2.transAxes, va="top", fontsize=7)
     ax1.set_xlabel("d / ell")
     ax1.set_ylabel("(kappa ell)^-1")
     ax1.legend(fontsize=7)

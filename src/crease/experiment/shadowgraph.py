@@ -134,6 +134,7 @@ class FrameResult:
     kappa_reason: str = ""  # why kappa is not determined
     kappa_cusp: float = math.nan  # the similarity (cusp-curve) shape fit near the tip (TipFit)
     kappa_cusp_err: float = math.nan
+    kappa_cusp_reason: str = ""
     a: float = math.nan  # its opening; NaN if not determined (a_reason)
     a_err: float = math.nan
     a_reason: str = ""
@@ -723,12 +724,18 @@ def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, 
         a_reason = f"cusp opening not determined (a = {a:.3g} +- {a_err:.3g})"
     if a_reason:
         a, a_err = math.nan, math.nan
+    kappa_cusp, kappa_cusp_err = fit.kappa_px / scale, fit.kappa_err_px / scale
+    cusp_reason = ""
+    if not (math.isfinite(kappa_cusp_err) and kappa_cusp_err < kappa_cusp):
+        cusp_reason = "cusp-shape fit: its uncertainty is not below the curvature"
+        kappa_cusp, kappa_cusp_err = math.nan, math.nan
     px, py = half_profile(edge, local if local.ok else fit, ref_row, scale)
     return FrameResult(index=index, where=where, ok=True, d=d,
                        kappa=local.kappa_px / scale if local.ok else math.nan,
                        kappa_err=local.kappa_err_px / scale if local.ok else math.nan,
-                       kappa_reason=local.reason, kappa_cusp=fit.kappa_px / scale,
-                       kappa_cusp_err=fit.kappa_err_px / scale, a=a, a_err=a_err, a_reason=a_reason,
+                       kappa_reason=local.reason, kappa_cusp=kappa_cusp,
+                       kappa_cusp_err=kappa_cusp_err, kappa_cusp_reason=cusp_reason, a=a,
+                       a_err=a_err, a_reason=a_reason,
                        tip_col=tip_col, tip_row=tip_row, ref_row=ref_row,
                        edge_width_px=edge.width_px, fit_residual_px=fit.residual_px,
                        fit_points=fit.n_points, window_px=fit.window_px,

@@ -146,7 +146,7 @@ def dip_profile(kind: str, *, tip_radius: float, depth: float, x_max: float,
     x = np.linspace(0.0, x_max, n)
     if kind == "gaussian":
         w = math.sqrt(tip_radius * depth)
-        return x, -depth * np.exp(-0.5 * (x / w) ** 2)
+        return x, -depth * np.exp(-np.minimum(0.5 * (x / w) ** 2, 600.0))
     if kind == "sech":
         w = math.sqrt(2.0 * tip_radius * depth)
         return x, -depth / np.cosh(np.minimum(x / w, 40.0)) ** 2

@@ -667,3 +667,52 @@ def fit_power_law(x, y, *, rtol: float = 0.01, x_range: tuple[float, float] | No
         residual=float(np.sqrt(np.mean(result.fun**2))), n_points=int(inl.sum()),
         fit_x_min=float(fitted_x.min()), fit_x_max=float(fitted_x.max()), rtol=rtol, inliers=inliers,
     )
+
+
+def undetermined_reason(name: str, value, err, *, data_range: tuple[float, float] | None = None,
+                        side: str | None = None, max_extrapolation: float = 3.0) -> str | None:
+    """Why a fitted parameter is not determined, or None if it is.
+
+    A scale parameter (``data_range`` None: a prefactor, an exponent, an opening) is determined if
+    it and its standard error are finite and the error is below ``|value|``. A location parameter
+    (``data_range = (lo, hi)``: a critical or onset deformation, in the units of the data it was
+    fitted on) is determined if its error is below the data's range ``hi - lo``, it lies on the
+    required ``side`` of the data (``"above"``: ``value >= hi``, ``"below"``: ``value <= lo``), and
+    no farther from the data than ``max_extrapolation`` times their range.
+
+    Returns
+    -------
+    str or None
+        One line naming the parameter and the test it fails, without its (undetermined) value, e.g.
+        ``"d0/ell: outside the data (0.241-0.446) by more than 3 times their range"``.
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = float("nan")
+    try:
+        e = float(err)
+    except (TypeError, ValueError):
+        e = float("nan")
+    if not np.isfinite(v):
+        return f"{name}: no fit"
+    if not np.isfinite(e):
+        return f"{name}: no uncertainty (a degenerate fit)"
+    if data_range is None:
+        if not e < abs(v):
+            return f"{name}: the uncertainty is larger than the value"
+        return None
+    lo, hi = (float(x) for x in data_range)
+    span = hi - lo
+    if not (np.isfinite(span) and span > 0):
+        return f"{name}: the data span no range"
+    if side == "above" and v < hi:
+        return f"{name}: inside the data ({lo:.4g}-{hi:.4g}), not beyond them"
+    if side == "below" and v > lo:
+        return f"{name}: inside the data ({lo:.4g}-{hi:.4g}), not below them"
+    if v < lo - max_extrapolation * span or v > hi + max_extrapolation * span:
+        return (f"{name}: outside the data ({lo:.4g}-{hi:.4g}) by more than {max_extrapolation:g} "
+                "times their range")
+    if not e < span:
+        return f"{name}: the uncertainty is larger than the range of the data"
+    return None
