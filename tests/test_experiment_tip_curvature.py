@@ -48,7 +48,7 @@ def test_local_tip_curvature_within_two_percent(rng, kind):
 
 
 def test_local_fit_window_follows_the_tip_radius(rng):
-    """The window is set by the tip radius (2 radii above the tip) until the depth caps it."""
+    """The window is set by the tip radius (4 radii above the tip) until the depth caps it."""
     opts = ShadowgraphOptions()
     heights = {}
     for R_px in (5.0, 10.0, 60.0):
@@ -57,9 +57,9 @@ def test_local_fit_window_follows_the_tip_radius(rng):
         fit = fit_local_tip(edge, opts, depth_px=DEPTH_PX)
         assert fit.ok
         heights[R_px] = fit.window_px
-    assert heights[5.0] == pytest.approx(2 * 5.0, rel=0.05)
-    assert heights[10.0] == pytest.approx(2 * 10.0, rel=0.05)
-    assert heights[60.0] < 2 * 60.0  # capped by the depth
+    assert heights[5.0] == pytest.approx(4 * 5.0, rel=0.05)
+    assert heights[10.0] == pytest.approx(4 * 10.0, rel=0.05)
+    assert heights[60.0] < 4 * 60.0  # capped by the depth
 
 
 def test_local_fit_not_determined_is_said(rng):

@@ -71,7 +71,7 @@ class ShadowgraphOptions:
     min_contrast_snr: float = 3.0
     a0: float = 1.0  # starting value of the opening a (lengths in ell)
     local_degree: int = 5  # model-free tip fit: x = x0 + sum_{j<=degree} c_j s^j, y = y0 + s^2/2
-    local_window_radii: float = 2.0  # its window: this many tip radii above the tip ...
+    local_window_radii: float = 4.0  # its window: this many tip radii above the tip ...
     local_depth_fraction: float = 0.3  # ... and at most this fraction of the depth
 
     def __post_init__(self):
@@ -576,7 +576,7 @@ def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma:
 def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float) -> LocalTipFit:
     """The model-free tip curvature: :func:`fit_local_curve` on the edge near its lowest point.
 
-    The window is the part of the edge within ``local_window_radii`` tip radii above the tip (the
+    The window is the part of the edge within ``local_window_radii`` (4) tip radii above the tip (the
     radius is iterated, from a parabola through the lowest 3 px), and at most a fraction of the depth
     of the tip below the far field: first ``local_depth_fraction``, then larger fractions (up to 2x,
     then 3x) as long as the curvature on the larger window agrees with every smaller window's within
