@@ -2,12 +2,15 @@
 
 - :mod:`crease.experiment.images`: image sequences (TIFF stacks, folders of PNG/TIFF; 8/16 bit).
 - :mod:`crease.experiment.shadowgraph`: per frame the gel-air edge (sub-pixel contour), the tip, the
-  deflection ``d`` and the tip curvature ``kappa`` (cusp-curve fit with blur correction).
+  deflection ``d`` and the tip curvature ``kappa`` (model-free local fit at the tip, blur-corrected),
+  with the cusp-curve (similarity-shape) fit beside it (``kappa_cusp``, ``a``).
 - :mod:`crease.experiment.particles`: particle location and linking (trackpy), displacement field, fold
   length ``L``.
 - :mod:`crease.experiment.sequence`: an analysed sequence -> a run directory (``branch.nc``,
   ``summary.json`` with the fits of :mod:`crease.analysis`, figures), and overlays of several runs.
 - :mod:`crease.experiment.synthetic`: synthetic shadowgraphs and particle images with ground truth.
+- :mod:`crease.experiment.honest`: the fits written only where determined (``null`` with a reason).
+- :mod:`crease.experiment.checks`: allowed ranges of the options, writable output folders.
 
 Command line: ``crease analyze shadowgraph|particles`` and ``crease synth shadowgraph|particles``.
 User guide: ``docs/experiment.md``.

@@ -3,9 +3,11 @@
 ``branch.nc`` has one step per frame (``frame``, ``file`` say which), with ``d`` [m], ``kappa`` [1/m],
 ``fold_length`` [m] and the profile ``surface_x``, ``surface_y`` [m] (see docs/run-directory.md), NaN
 for a rejected frame (``rejected`` = 1, ``reason`` says why). The fits in ``summary.json`` are those of
-:func:`crease.analysis.analyse_branch`, the figures those of :func:`crease.plots.make_figures`: an
-experiment is fitted and plotted exactly as a simulation, and :func:`overlay_figure` draws several runs
-(experiment and simulation) together.
+:func:`crease.analysis.analyse_branch`, each value the data do not determine ``null`` with a reason
+(:func:`crease.experiment.honest.honest_fits`); the figures those of :func:`crease.plots.make_figures`
+and ``laws.png`` (:func:`laws_figure`: each law drawn where determined, "not determined (reason)"
+where not): an experiment is fitted and plotted as a simulation, and :func:`overlay_figure` draws
+several runs (experiment and simulation) together.
 
 Order of writing: ``config.toml`` first, then ``branch.nc`` (and ``tracks.nc``, ``displacement.nc`` for
 particles), then ``summary.json`` (atomically, last but for the figures, which are remade from the saved

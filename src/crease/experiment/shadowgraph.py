@@ -13,25 +13,30 @@ Method (one oriented frame: gel below air, see :func:`crease.experiment.images.o
 3. **Blur.** The width ``sigma`` of the edge (optics + pixel + smoothing) is measured on the flat far
    field: an error function fitted to the column profiles across the edge in the outer tenth of the
    frame on each side.
-4. **Tip and kappa.** Near the tip, the edge points are fitted, in orthogonal distance, with the cusp
-   curve of the paper, eq. (3) (``x = x0 + eps s + s^3/(2^(3/2) A)``, ``y = y0 + s^2/2``, tip curvature
-   ``1/eps^2``), four parameters ``x0, y0, eps, A`` (pixel units). The mid-level contour of a blurred
-   edge is displaced toward its centre of curvature by ``sigma^2 kappa(s) / 2`` (to first order: the blur
-   is a heat flow of time ``sigma^2/2``, under which a level set moves by its curvature); the fitted model
-   includes that displacement, so ``kappa`` and the tip are those of the true, unblurred edge. The fit
-   window is the part of the edge within ``window_radii`` tip radii (default 6, at least ``min_window_px``
-   = 8 px) above the tip, and never more than half of the depth; the radius is iterated.
-   The result is :attr:`FrameResult.kappa`; the fitted opening ``A`` converts to the paper's ``a``
-   (lengths in ``ell``) as ``a = A / sqrt(ell_px)``.
-5. **Deflection.** ``d`` is the depth of the fitted tip below the reference level: either the far-field
-   level of the same frame (a straight line fitted to the edge in the outer tenth of the frame on each
-   side, evaluated at the tip column), or the edge of a reference frame (default the first frame)
-   interpolated at the tip column.
+4. **Tip and kappa, model-free.** Near its lowest point the edge is fitted, in orthogonal distance,
+   with a general smooth tip ``x = x0 + sum_{j=1..5} c_j s^j``, ``y = y0 + s^2/2`` (tip curvature
+   ``1/c_1^2``; :func:`fit_local_tip`). The mid-level contour of a blurred edge is displaced toward its
+   centre of curvature by ``sigma^2 kappa(s) / 2`` (to first order: the blur is a heat flow of time
+   ``sigma^2/2``, under which a level set moves by its curvature); the fitted model includes that
+   displacement, so ``kappa`` and the tip are those of the true, unblurred edge. The window is chosen
+   from the tip radius: ``local_window_radii`` (4) radii above the tip, at most
+   ``local_depth_fraction`` (0.3) of the depth, widened while the curvature stays the same within its
+   error. The result is :attr:`FrameResult.kappa` (NaN with ``kappa_reason`` if not determined).
+5. **The similarity shape beside it.** The paper's cusp curve, eq. (3) (``x = x0 + eps s + s^3/(2^(3/2)
+   A)``, ``y = y0 + s^2/2``, tip curvature ``1/eps^2``), four parameters, the same blur model, on the
+   edge within ``window_radii`` tip radii (default 6, at least ``min_window_px`` = 8 px) above the tip
+   and never more than half of the depth: :attr:`FrameResult.kappa_cusp`; the fitted opening ``A``
+   converts to the paper's ``a`` (lengths in ``ell``) as ``a = A / sqrt(ell_px)`` (NaN with
+   ``a_reason`` where the fit does not determine it).
+6. **Deflection.** ``d`` is the depth of the tip (of the local fit; of the cusp fit where the local fit
+   is not determined) below the reference level: either the far-field level of the same frame (a
+   straight line fitted to the edge in the outer tenth of the frame on each side, evaluated at the tip
+   column), or the edge of a reference frame (default the first frame) interpolated at the tip column.
 
 Accuracy (measured with :mod:`crease.experiment.synthetic`, blur 1.5 px, SNR 20; see docs/experiment.md):
-edge RMS about 0.05 px, ``d`` better than 0.1 px, ``kappa`` within about 1 % for tip radii of 10 px and
-more; the error grows as the tip sharpens below ~3 blur widths, because the first-order blur correction
-then no longer suffices.
+edge RMS about 0.05 px, ``d`` better than 0.1 px; ``kappa`` within 2 % on Gaussian and sech^2 dips of
+tip radii 30-200 px (scatter about 1 %), where the cusp-shape fit is off by 2.5-8 %; on the cusp shape
+``kappa_cusp`` is within about 1 % for tip radii of 10 px and more, ``kappa`` within a few per cent.
 """
 
 from __future__ import annotations
@@ -290,10 +295,19 @@ def _curve(s, eps, A):
     return X, Y, X1, Y1, X2
 
 
-def _poly_curve(s, coef):
-    """The tip curve ``x = sum_j coef[j-1] s^j``, ``y = s^2 / 2`` and its derivatives (as :func:`_curve`)."""
-    p = np.polynomial.Polynomial(np.concatenate([[0.0], coef]))
-    return p(s), 0.5 * s ** 2, p.deriv()(s), s, p.deriv(2)(s)
+def _poly_curve(coef):
+    """The tip curve ``x = sum_j coef[j-1] s^j``, ``y = s^2 / 2``: a function of ``s`` returning it and
+    its derivatives (as :func:`_curve`)."""
+    from numpy.polynomial import polynomial as P
+
+    c0 = np.concatenate([[0.0], coef])
+    c1 = P.polyder(c0)
+    c2 = P.polyder(c1)
+
+    def curve(s):
+        return P.polyval(s, c0), 0.5 * s ** 2, P.polyval(s, c1), s, P.polyval(s, c2)
+
+    return curve
 
 
 def _project(px, py, curve, s0):
@@ -488,15 +502,17 @@ class LocalTipFit:
     residual_px: float = math.nan
     n_points: int = 0
     window_px: float = math.nan  # height of the window above the tip
+    coef: tuple[float, ...] = ()  # c_2 .. c_degree (a warm start for the next fit)
 
 
 def fit_local_curve(rows: np.ndarray, cols: np.ndarray, *, degree: int = 5, sigma_px: float = 0.0,
-                    guess: tuple[float, float, float]) -> LocalTipFit:
+                    guess: tuple[float, float, float], coef: tuple[float, ...] = ()) -> LocalTipFit:
     """Fit ``x = x0 + sum_{j=1..degree} c_j s^j``, ``y = y0 + s^2/2`` to edge points (orthogonal
     distance, the blur displacement ``sigma^2 kappa(s)/2`` modelled as in :func:`fit_cusp_tip`).
 
-    ``guess`` is ``(col, row, R)``: the tip and its radius [px]. Returns a :class:`LocalTipFit` (not
-    checked: see :func:`fit_local_tip`).
+    ``guess`` is ``(col, row, R)``: the tip and its radius [px]; ``coef`` optional starting values of
+    ``c_2, c_3, ...`` (default 0). Returns a :class:`LocalTipFit` (not checked: see
+    :func:`fit_local_tip`).
     """
     px_all = np.asarray(cols, dtype=float)
     py_all = -np.asarray(rows, dtype=float)
@@ -510,16 +526,14 @@ def fit_local_curve(rows: np.ndarray, cols: np.ndarray, *, degree: int = 5, sigm
     def residual(p):
         x0, y0, coef = unpack(p)
         qx, qy = px_all - x0, py_all - y0
-
-        def curve(s):
-            return _poly_curve(s, coef)
-
+        curve = _poly_curve(coef)
         if state["s"] is None:
             state["s"] = _initial_s(qx, qy, curve, coef[0])
         state["s"] = _project(qx, qy, curve, state["s"])
         return _blurred_distance(qx, qy, state["s"], curve, s2)
 
-    p0 = np.array([c0, -r0, 0.5 * math.log(max(R0, 0.05))] + [0.0] * (degree - 1))
+    start = (list(coef) + [0.0] * degree)[:degree - 1]
+    p0 = np.array([c0, -r0, 0.5 * math.log(max(R0, 0.05))] + start)
     sol = optimize.least_squares(residual, p0, method="trf", x_scale="jac")
     x0, y0, coef = unpack(sol.x)
     r = residual(sol.x)
@@ -538,13 +552,13 @@ def fit_local_curve(rows: np.ndarray, cols: np.ndarray, *, degree: int = 5, sigm
     return LocalTipFit(ok=bool(sol.success), reason="" if sol.success else f"fit failed: {sol.message}",
                        col=float(x0), row=float(-y0), kappa_px=float(coef[0] ** -2.0),
                        kappa_err_px=float(kerr), residual_px=float(np.sqrt(np.mean(r ** 2))),
-                       n_points=int(n))
+                       n_points=int(n), coef=tuple(float(c) for c in coef[1:]))
 
 
 def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma: float,
-                      guess: tuple[float, float, float]) -> LocalTipFit:
+                      guess: tuple[float, float, float], coef: tuple[float, ...] = ()) -> LocalTipFit:
     """:func:`fit_local_curve` on the window of ``local_window_radii`` tip radii, at most ``max_h`` px
-    high, the radius iterated from ``guess = (col, row, R)``."""
+    high, the radius iterated from ``guess = (col, row, R)`` (and ``coef``, a warm start)."""
     rows, cols = edge.rows, edge.cols
     i_tip = int(np.argmax(rows))
     need = 4 * (opts.local_degree + 2)
@@ -557,13 +571,13 @@ def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma:
             return LocalTipFit(ok=False, reason=f"local tip fit: only {seg.stop - seg.start} edge points "
                                f"within {window:.1f} px of the tip (need {need})", window_px=window)
         fit = fit_local_curve(rows[seg], cols[seg], degree=opts.local_degree, sigma_px=sigma,
-                              guess=guess)
+                              guess=guess, coef=coef)
         fit.window_px = window
         if not (fit.ok and math.isfinite(fit.kappa_px) and fit.kappa_px > 0):
             return LocalTipFit(ok=False, reason=fit.reason or "local tip fit: no positive curvature",
                                n_points=fit.n_points, window_px=window)
         R = 1.0 / fit.kappa_px
-        guess = (fit.col, fit.row, R)
+        guess, coef = (fit.col, fit.row, R), fit.coef
         if abs(min(opts.local_window_radii * R, max_h) - window) < 0.02 * window:
             break
     if not (math.isfinite(fit.kappa_err_px) and fit.kappa_err_px < fit.kappa_px):
@@ -573,11 +587,13 @@ def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma:
     return fit
 
 
-def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float) -> LocalTipFit:
+def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float,
+                  radius_px: float | None = None) -> LocalTipFit:
     """The model-free tip curvature: :func:`fit_local_curve` on the edge near its lowest point.
 
     The window is the part of the edge within ``local_window_radii`` (4) tip radii above the tip (the
-    radius is iterated, from a parabola through the lowest 3 px), and at most a fraction of the depth
+    radius is iterated, from ``radius_px`` or a parabola through the lowest 3 px), and at most a
+    fraction of the depth
     of the tip below the far field: first ``local_depth_fraction``, then larger fractions (up to 2x,
     then 3x) as long as the curvature on the larger window agrees with every smaller window's within
     that one's standard error (a larger window is less noisy, but beyond some height the shape of
@@ -588,27 +604,28 @@ def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float) -> L
     rows, cols = edge.rows, edge.cols
     i_tip = int(np.argmax(rows))
     sigma = edge.width_px if (opts.blur_correction and math.isfinite(edge.width_px)) else 0.0
+    R = radius_px if radius_px is not None and math.isfinite(radius_px) and radius_px > 0 else math.nan
     near = (rows[i_tip] - rows) < 3.0
-    R = math.nan
-    if np.count_nonzero(near) >= 3:
+    if not math.isfinite(R) and np.count_nonzero(near) >= 3:
         c2 = np.polyfit(cols[near] - cols[i_tip], rows[near], 2)[0]
         R = 1.0 / abs(2.0 * c2) if c2 != 0 else math.nan
     if not math.isfinite(R):
         return LocalTipFit(ok=False, reason="local tip fit: no parabola through the lowest edge points")
     guess = (float(cols[i_tip]), float(rows[i_tip]), R)
+    coef: tuple[float, ...] = ()
     accepted: list[LocalTipFit] = []
     for factor in (1.0, 2.0, 3.0):
         max_h = min(factor * opts.local_depth_fraction, 1.0) * depth_px
         if accepted and max_h <= accepted[-1].window_px * 1.05:
             break  # the window is set by the tip radius, not by the depth
-        fit = _local_fit_capped(edge, opts, max_h, sigma, guess)
+        fit = _local_fit_capped(edge, opts, max_h, sigma, guess, coef)
         if not accepted:
             if not fit.ok:
                 return fit
         elif not (fit.ok and all(abs(fit.kappa_px - f.kappa_px) <= 0.5 * f.kappa_err_px for f in accepted)):
             break
         accepted.append(fit)
-        guess = (fit.col, fit.row, 1.0 / fit.kappa_px)
+        guess, coef = (fit.col, fit.row, 1.0 / fit.kappa_px), fit.coef
     best = accepted[-1]
     # the cubic (the cusp curve's own degree) on the same window is less noisy; it is taken where it
     # agrees with the full degree within that one's standard error, which it keeps (the cubic's own
@@ -616,7 +633,7 @@ def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float) -> L
     if opts.local_degree > 3:
         seg = _tip_segment(rows, cols, i_tip, best.window_px)
         low = fit_local_curve(rows[seg], cols[seg], degree=3, sigma_px=sigma,
-                              guess=(best.col, best.row, 1.0 / best.kappa_px))
+                              guess=(best.col, best.row, 1.0 / best.kappa_px), coef=best.coef[:1])
         if low.ok and abs(low.kappa_px - best.kappa_px) <= best.kappa_err_px \
                 and low.kappa_err_px < best.kappa_err_px:
             low.window_px = best.window_px
@@ -708,7 +725,7 @@ def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, 
                            edge=edge if keep_edge else None)
     A0 = opts.a0 * math.sqrt(ell / scale)
     fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=A0)
-    local = fit_local_tip(edge, opts, depth_px=depth)
+    local = fit_local_tip(edge, opts, depth_px=depth, radius_px=1.0 / fit.kappa_px)
     tip_col, tip_row = (local.col, local.row) if local.ok else (fit.col, fit.row)
     if reference is None:
         ref_row = float(np.polyval(line, tip_col))
