@@ -3,9 +3,11 @@
 ``branch.nc`` has one step per frame (``frame``, ``file`` say which), with ``d`` [m], ``kappa`` [1/m],
 ``fold_length`` [m] and the profile ``surface_x``, ``surface_y`` [m] (see docs/run-directory.md), NaN
 for a rejected frame (``rejected`` = 1, ``reason`` says why). The fits in ``summary.json`` are those of
-:func:`crease.analysis.furrow.analyse_branch`, the figures those of :func:`crease.plots.furrow.make_figures`: an
-experiment is fitted and plotted exactly as a simulation, and :func:`overlay_figure` draws several runs
-(experiment and simulation) together.
+:func:`crease.analysis.furrow.analyse_branch`, each value the data do not determine ``null`` with a reason
+(:func:`crease.experiment.honest.honest_fits`); the figures those of :func:`crease.plots.furrow.make_figures`
+and ``laws.png`` (:func:`laws_figure`: each law drawn where determined, "not determined (reason)"
+where not): an experiment is fitted and plotted as a simulation, and :func:`overlay_figure` draws
+several runs (experiment and simulation) together.
 
 Order of writing: ``config.toml`` first, then ``branch.nc`` (and ``tracks.nc``, ``displacement.nc`` for
 particles), then ``summary.json`` (atomically, last but for the figures, which are remade from the saved
@@ -26,6 +28,8 @@ import numpy as np
 import xarray as xr
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
+from crease.experiment.honest import describe, honest_fits
 from crease.experiment import images
 from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
 from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge, \
@@ -36,6 +40,9 @@ from crease.io import RunDirectory, read_dataset, versions, write_dataset_atomic
 log = logging.getLogger(__name__)
 
 DEFAULT_ELL_MM = 1.0
+#: Allowed values of the options (the command line checks the same).
+ELL_MM = Range(0.0, 1e6, lo_open=True, unit="mm")
+WORKERS = Range(1, 64, integer=True)
 REFERENCES = ("auto", "far-field", "first")
 GEOMETRIES = ("plane", "axisym")
 
@@ -58,36 +65,125 @@ def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: st
     images.check_direction(down)
     if geometry not in GEOMETRIES:
         raise ConfigError(f"--geometry: must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
-    if ell_mm is None:
-        ell = DEFAULT_ELL_MM * 1e-3
-    else:
-        try:
-            ell = float(ell_mm) * 1e-3
-        except (TypeError, ValueError):
-            raise ConfigError(f"--ell: expected a length in mm, got {ell_mm!r}") from None
-        if not (math.isfinite(ell) and ell > 0):
-            raise ConfigError(f"--ell: must be a positive length in mm, got {ell_mm}")
+    ell = DEFAULT_ELL_MM * 1e-3 if ell_mm is None else float(ELL_MM.check("--ell", ell_mm)) * 1e-3
     return scale, ell
 
 
 def _fits(ds: xr.Dataset) -> dict:
+    """The fits of :func:`crease.analysis.furrow.analyse_branch`, every undetermined value null with a
+    reason (:func:`crease.experiment.honest.honest_fits`)."""
     from crease.analysis.furrow import analyse_branch
 
     try:
-        return analyse_branch(ds)
+        fits = analyse_branch(ds)
     except Exception as exc:  # a fit that cannot run must not lose the measured branch
         log.warning("fits failed: %s", exc)
         return {"error": f"{type(exc).__name__}: {exc}"}
+    return honest_fits(fits, ds)
 
 
-def _figures(run: RunDirectory) -> list[str]:
+def _figures(run: RunDirectory, ds: xr.Dataset, fits: dict) -> list[str]:
+    made = []
     try:
         from crease.plots.furrow import make_figures
 
-        return [str(p.relative_to(run.path)) for p in make_figures(run.path)]
+        made += [str(p.relative_to(run.path)) for p in make_figures(run.path)]
     except Exception as exc:  # figures are remade from the files; never fail the run for them
         log.warning("figures failed: %s", exc)
-        return []
+    try:
+        made.append(str(laws_figure(ds, fits, run.figures / "laws.png").relative_to(run.path)))
+    except Exception as exc:
+        log.warning("figure laws.png failed: %s", exc)
+    return made
+
+
+def law_labels(fits: dict) -> dict[str, str]:
+    """One line per law of an experiment's fits: its values, or ``not determined (reason)``."""
+    c = fits.get("curvature") or {}
+    out = {"curvature": describe(c, "kappa ell = k ((d_c - d)/ell)^-n", lambda f: (
+               f"n = {f['exponent']:.3g} +- {f['exponent_err']:.2g}, k = {f['k']:.4g}, "
+               f"d_c/ell = {f['d_c']:.4g} +- {f['d_c_err']:.2g}")),
+           "curvature_n2": describe(c, "n = 2", lambda f: (
+               f"k = {f['k_fixed_exponent']:.4g}, d_c/ell = {f['d_c_fixed_exponent']:.4g}"),
+               reason_key="reason_fixed_exponent", needed="k_fixed_exponent"),
+           "similarity": describe(fits.get("similarity"), "similarity shape", lambda f: (
+               f"a = {f['a']:.3g} +- {f['a_err']:.2g}"))}
+    if "fold_length" in fits:
+        out["fold_length"] = describe(fits["fold_length"], "L = c sqrt(ell (d - d0))", lambda f: (
+            f"c = {f['c']:.3g} +- {f['c_err']:.2g}, d0/ell = {f['d0']:.4g} +- {f['d0_err']:.2g}"))
+    return out
+
+
+def laws_figure(ds: xr.Dataset, fits: dict, path: Path) -> Path:
+    """Save :func:`build_laws_figure` as a PNG (atomically) at ``path``."""
+    from crease.io import _atomic_write
+
+    fig = build_laws_figure(ds, fits)
+    _atomic_write(Path(path), lambda tmp: fig.savefig(tmp, format="png", dpi=130))
+    return Path(path)
+
+
+def build_laws_figure(ds: xr.Dataset, fits: dict):
+    """The measured tip curvature (model-free, and the cusp-shape fit beside it) and, with particles,
+    the fold length against ``d``, each law's fit drawn where it is determined and written as
+    "not determined (reason)" where it is not (a matplotlib Figure)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from crease.plots.furrow import divergence_law, fold_law
+
+    import textwrap
+
+    ell = float(ds.attrs.get("ell", DEFAULT_ELL_MM * 1e-3))
+    d = ds["d"].values / ell
+    labels = law_labels(fits)
+    kap = ds["kappa"].values * ell
+    ok = np.isfinite(d) & np.isfinite(kap)
+    has_fold = "fold_length" in fits
+    panels = (["curvature"] if ok.any() or not has_fold else []) + (["fold"] if has_fold else [])
+    fig = Figure(figsize=(6.4 * len(panels), 4.8))
+    FigureCanvasAgg(fig)
+    axes = dict(zip(panels, fig.subplots(1, len(panels), squeeze=False)[0]))
+
+    def title(ax, letter, *lines):
+        text = "\n".join(textwrap.fill(line, 80) for line in lines)
+        ax.set_title(f"({letter}) {text}", fontsize=7, loc="left")
+
+    if "curvature" in axes:
+        ax = axes["curvature"]
+        err = ds["kappa_err"].values * ell if "kappa_err" in ds else np.zeros_like(kap)
+        ax.errorbar(d[ok], kap[ok], yerr=np.nan_to_num(err[ok]), fmt="o", ms=3,
+                    label="kappa (local fit at the tip)")
+        if "kappa_cusp" in ds:
+            kc = ds["kappa_cusp"].values * ell
+            okc = np.isfinite(d) & np.isfinite(kc)
+            ax.plot(d[okc], kc[okc], "x", ms=4, label="kappa of the cusp-shape fit")
+        c = fits.get("curvature") or {}
+        if ok.any() and c.get("k") is not None:
+            dd = np.linspace(np.min(d[ok]), np.max(d[ok]), 200)
+            ax.plot(dd, divergence_law(dd, c["k"], c["d_c"], c["exponent"]), "-", lw=1,
+                    label="law, n free")
+        if ok.any():
+            ax.set_yscale("log")
+        ax.set_xlabel("d / ell")
+        ax.set_ylabel("kappa ell")
+        title(ax, "a", labels["curvature"], labels["curvature_n2"])
+        ax.legend(fontsize=7, loc="best")
+    if "fold" in axes:
+        ax = axes["fold"]
+        L = ds["fold_length"].values / ell
+        okL = np.isfinite(d) & np.isfinite(L) & (L > 0)
+        ax.plot(d[okL], L[okL], "o", ms=3, label="fold length")
+        f = fits.get("fold_length") or {}
+        if okL.any() and f.get("c") is not None:
+            dd = np.linspace(max(f["d0"], np.min(d[okL]) - 0.1), np.max(d[okL]), 200)
+            ax.plot(dd, fold_law(dd, f["c"], f["d0"]), "-", lw=1, label="law")
+        ax.set_xlabel("d / ell")
+        ax.set_ylabel("L / ell")
+        title(ax, "b" if "curvature" in axes else "a", labels["fold_length"])
+        ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -126,11 +222,21 @@ def shadowgraph_branch(results: list[FrameResult], *, files: list[str], scale: f
         {
             "d": ("step", col("d"), {"units": "m", "long_name": "deflection of the tip below the "
                                      "reference level (positive inward)"}),
-            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (cusp-curve "
-                                             "fit with blur correction)"}),
+            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (model-free: "
+                                             "local fit at the tip, blur-corrected; NaN: not "
+                                             "determined, see kappa_reason)"}),
             "kappa_err": ("step", col("kappa_err"), {"units": "1/m", "long_name": "standard error"}),
-            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the tip fit "
-                                     "(lengths in ell)"}),
+            "kappa_reason": ("step", np.array([r.kappa_reason for r in results], dtype=object)),
+            "kappa_cusp": ("step", col("kappa_cusp"), {"units": "1/m", "long_name": "tip curvature of "
+                                                       "the similarity (cusp-curve, paper eq. 3) "
+                                                       "shape fit"}),
+            "kappa_cusp_err": ("step", col("kappa_cusp_err"), {"units": "1/m",
+                                                               "long_name": "standard error"}),
+            "kappa_cusp_reason": ("step", np.array([r.kappa_cusp_reason for r in results],
+                                                   dtype=object)),
+            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the shape fit "
+                                     "(lengths in ell; NaN: not determined, see a_reason)"}),
+            "a_reason": ("step", np.array([r.a_reason for r in results], dtype=object)),
             "fold_length": ("step", np.full(n, np.nan), {"units": "m", "long_name": "fold length "
                                                          "(not seen in a shadowgraph: NaN)"}),
             "surface_x": (("step", "node"), sx, {"units": "m", "long_name": "distance from the axis"}),
@@ -197,9 +303,9 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     scale, ell = _check_common(scale_um, down, ell_mm, geometry)
     if reference not in REFERENCES:
         raise ConfigError(f"--reference: must be one of {', '.join(REFERENCES)}, got {reference!r}")
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ConfigError(f"--workers: must be an integer >= 1, got {workers!r}")
+    WORKERS.check("--workers", workers)
     seq = images.open_sequence(path)
+    images.check_frame_sizes(seq)
     refs = seq.refs if frames is None else seq.refs[frames]
     if not refs:
         raise ImageError(f"{seq.source}: no frames selected")
@@ -275,8 +381,12 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
             "edge_width_px_median": float(np.nanmedian([r.edge_width_px for r in ok])),
             "fit_residual_px_median": float(np.nanmedian([r.fit_residual_px for r in ok]))
             if any(r.ok and math.isfinite(r.fit_residual_px) for r in ok) else None,
-            "kappa_method": "cusp-curve fit (paper eq. 3) near the tip, orthogonal distance, first-order "
-                            "blur correction (docs/experiment.md)",
+            "kappa_method": "model-free local fit at the tip (x = x0 + sum c_j s^j, y = y0 + s^2/2, "
+                            "window from the tip radius), orthogonal distance, first-order blur "
+                            "correction; kappa_cusp: the cusp-curve shape fit (paper eq. 3) beside it "
+                            "(docs/experiment.md)",
+            "kappa_not_determined": [{"frame": r.index, "reason": r.kappa_reason} for r in ok
+                                     if r.kappa_reason],
             "reference": reference_used,
         },
         "mesh": None,
@@ -287,7 +397,7 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     }
     write_json_atomic(run.summary, summary)
     if figures:
-        summary["figures"] = _figures(run)
+        summary["figures"] = _figures(run, ds, fits)
     return RunResult(run=run, branch=ds, summary=summary)
 
 
@@ -314,6 +424,7 @@ def analyse_particles(path: Path | str, *, scale_um: float, out: Path | str, dow
     opts = opts or ParticleOptions()
     scale, ell = _check_common(scale_um, down, ell_mm, geometry)
     seq = images.open_sequence(path)
+    images.check_frame_sizes(seq)
     shadow = None
     if shadowgraph_run is not None:
         srd = RunDirectory(Path(shadowgraph_run))
@@ -445,7 +556,7 @@ def analyse_particles(path: Path | str, *, scale_um: float, out: Path | str, dow
     }
     write_json_atomic(run.summary, summary)
     if figures:
-        summary["figures"] = _figures(run)
+        summary["figures"] = _figures(run, ds, fits)
     return RunResult(run=run, branch=ds, summary=summary)
 
 
@@ -484,8 +595,11 @@ def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[st
         if "a" in ds:
             a_values.append(np.nanmedian(ds["a"].values))
     xi = np.linspace(0, analysis.XI_MAX, 200)
-    for a in [v for v in a_values if np.isfinite(v)][:1]:
+    determined = [v for v in a_values if np.isfinite(v)]
+    for a in determined[:1]:
         ax2.plot(xi, similarity_function(xi, a), "r-", lw=1, label=f"Phi, a = {a:.3g}")
+    if not determined:
+        ax2.text(0.02, 0.98, "Phi: a not determined", transform=ax2.transAxes, va="top", fontsize=7)
     ax1.set_xlabel("d / ell")
     ax1.set_ylabel("(kappa ell)^-1")
     ax1.legend(fontsize=7)

@@ -13,25 +13,30 @@ Method (one oriented frame: gel below air, see :func:`crease.experiment.images.o
 3. **Blur.** The width ``sigma`` of the edge (optics + pixel + smoothing) is measured on the flat far
    field: an error function fitted to the column profiles across the edge in the outer tenth of the
    frame on each side.
-4. **Tip and kappa.** Near the tip, the edge points are fitted, in orthogonal distance, with the cusp
-   curve of the paper, eq. (3) (``x = x0 + eps s + s^3/(2^(3/2) A)``, ``y = y0 + s^2/2``, tip curvature
-   ``1/eps^2``), four parameters ``x0, y0, eps, A`` (pixel units). The mid-level contour of a blurred
-   edge is displaced toward its centre of curvature by ``sigma^2 kappa(s) / 2`` (to first order: the blur
-   is a heat flow of time ``sigma^2/2``, under which a level set moves by its curvature); the fitted model
-   includes that displacement, so ``kappa`` and the tip are those of the true, unblurred edge. The fit
-   window is the part of the edge within ``window_radii`` tip radii (default 6, at least ``min_window_px``
-   = 8 px) above the tip, and never more than half of the depth; the radius is iterated.
-   The result is :attr:`FrameResult.kappa`; the fitted opening ``A`` converts to the paper's ``a``
-   (lengths in ``ell``) as ``a = A / sqrt(ell_px)``.
-5. **Deflection.** ``d`` is the depth of the fitted tip below the reference level: either the far-field
-   level of the same frame (a straight line fitted to the edge in the outer tenth of the frame on each
-   side, evaluated at the tip column), or the edge of a reference frame (default the first frame)
-   interpolated at the tip column.
+4. **Tip and kappa, model-free.** Near its lowest point the edge is fitted, in orthogonal distance,
+   with a general smooth tip ``x = x0 + sum_{j=1..5} c_j s^j``, ``y = y0 + s^2/2`` (tip curvature
+   ``1/c_1^2``; :func:`fit_local_tip`). The mid-level contour of a blurred edge is displaced toward its
+   centre of curvature by ``sigma^2 kappa(s) / 2`` (to first order: the blur is a heat flow of time
+   ``sigma^2/2``, under which a level set moves by its curvature); the fitted model includes that
+   displacement, so ``kappa`` and the tip are those of the true, unblurred edge. The window is chosen
+   from the tip radius: ``local_window_radii`` (4) radii above the tip, at most
+   ``local_depth_fraction`` (0.3) of the depth, widened while the curvature stays the same within its
+   error. The result is :attr:`FrameResult.kappa` (NaN with ``kappa_reason`` if not determined).
+5. **The similarity shape beside it.** The paper's cusp curve, eq. (3) (``x = x0 + eps s + s^3/(2^(3/2)
+   A)``, ``y = y0 + s^2/2``, tip curvature ``1/eps^2``), four parameters, the same blur model, on the
+   edge within ``window_radii`` tip radii (default 6, at least ``min_window_px`` = 8 px) above the tip
+   and never more than half of the depth: :attr:`FrameResult.kappa_cusp`; the fitted opening ``A``
+   converts to the paper's ``a`` (lengths in ``ell``) as ``a = A / sqrt(ell_px)`` (NaN with
+   ``a_reason`` where the fit does not determine it).
+6. **Deflection.** ``d`` is the depth of the tip (of the local fit; of the cusp fit where the local fit
+   is not determined) below the reference level: either the far-field level of the same frame (a
+   straight line fitted to the edge in the outer tenth of the frame on each side, evaluated at the tip
+   column), or the edge of a reference frame (default the first frame) interpolated at the tip column.
 
 Accuracy (measured with :mod:`crease.experiment.synthetic`, blur 1.5 px, SNR 20; see docs/experiment.md):
-edge RMS about 0.05 px, ``d`` better than 0.1 px, ``kappa`` within about 1 % for tip radii of 10 px and
-more; the error grows as the tip sharpens below ~3 blur widths, because the first-order blur correction
-then no longer suffices.
+edge RMS about 0.05 px, ``d`` better than 0.1 px; ``kappa`` within 2 % on Gaussian and sech^2 dips of
+tip radii 30-200 px (scatter about 1 %), where the cusp-shape fit is off by 2.5-8 %; on the cusp shape
+``kappa_cusp`` is within about 1 % for tip radii of 10 px and more, ``kappa`` within a few per cent.
 """
 
 from __future__ import annotations
@@ -45,10 +50,15 @@ from scipy import ndimage as ndi
 from scipy import optimize, special
 
 from crease.errors import ConfigError, ImageError
+from crease.experiment.checks import Range
 
 C3 = 2.0 ** 1.5  # x = eps s + s^3 / (C3 A)
 #: A frame whose lowest edge point lies less than this below the far field is flat (no furrow).
 FLAT_DEPTH_PX = 2.0
+#: Allowed values of the options (the command line checks the same).
+SMOOTH = Range(0.0, 20.0, unit="px")
+BLUR = Range(0.0, 20.0, unit="px")
+WINDOW = Range(0.0, 1000.0, lo_open=True, unit="tip radii")
 
 
 @dataclass(frozen=True)
@@ -65,18 +75,26 @@ class ShadowgraphOptions:
     fit_tilt: bool = False
     min_contrast_snr: float = 3.0
     a0: float = 1.0  # starting value of the opening a (lengths in ell)
+    local_degree: int = 5  # model-free tip fit: x = x0 + sum_{j<=degree} c_j s^j, y = y0 + s^2/2
+    local_window_radii: float = 4.0  # its window: this many tip radii above the tip ...
+    local_depth_fraction: float = 0.3  # ... and at most this fraction of the depth
 
     def __post_init__(self):
-        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction"):
+        if not (isinstance(self.local_degree, int) and 1 <= self.local_degree <= 9):
+            raise ConfigError(f"local_degree: must be an integer in 1-9, got {self.local_degree!r}")
+        if not (math.isfinite(self.local_depth_fraction) and 0 < self.local_depth_fraction <= 1):
+            raise ConfigError(f"local_depth_fraction: must be in (0, 1], got {self.local_depth_fraction}")
+        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction",
+                     "local_window_radii"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ConfigError(f"shadowgraph option {name}: must be positive, got {v}")
-        if not (math.isfinite(self.smooth_px) and self.smooth_px >= 0):
-            raise ConfigError(f"--smooth: must be >= 0 px, got {self.smooth_px}")
+        SMOOTH.check("--smooth", self.smooth_px)
+        WINDOW.check("--window", self.window_radii)
         if self.far_field_fraction >= 0.5:
             raise ConfigError("far_field_fraction: must be below 0.5")
-        if self.blur_px is not None and not (math.isfinite(self.blur_px) and self.blur_px >= 0):
-            raise ConfigError(f"--blur: must be >= 0 px, got {self.blur_px}")
+        if self.blur_px is not None:
+            BLUR.check("--blur", self.blur_px)
 
 
 @dataclass
@@ -116,10 +134,15 @@ class FrameResult:
     ok: bool
     reason: str = ""
     d: float = math.nan
-    kappa: float = math.nan
+    kappa: float = math.nan  # model-free: the local fit at the tip (LocalTipFit); NaN if undetermined
     kappa_err: float = math.nan
-    a: float = math.nan
+    kappa_reason: str = ""  # why kappa is not determined
+    kappa_cusp: float = math.nan  # the similarity (cusp-curve) shape fit near the tip (TipFit)
+    kappa_cusp_err: float = math.nan
+    kappa_cusp_reason: str = ""
+    a: float = math.nan  # its opening; NaN if not determined (a_reason)
     a_err: float = math.nan
+    a_reason: str = ""
     tip_col: float = math.nan
     tip_row: float = math.nan
     ref_row: float = math.nan
@@ -127,6 +150,8 @@ class FrameResult:
     fit_residual_px: float = math.nan
     fit_points: int = 0
     window_px: float = math.nan
+    local_window_px: float = math.nan
+    local_points: int = 0
     profile_x: np.ndarray = field(default=None, repr=False)  # m, from the axis outward
     profile_y: np.ndarray = field(default=None, repr=False)  # m, from the reference level, up
     edge: Edge | None = field(default=None, repr=False)
@@ -270,11 +295,27 @@ def _curve(s, eps, A):
     return X, Y, X1, Y1, X2
 
 
-def _project(px, py, eps, A, s0):
-    """Foot points ``s`` on the (tip-centred, unrotated) cusp curve nearest to points (px, py)."""
+def _poly_curve(coef):
+    """The tip curve ``x = sum_j coef[j-1] s^j``, ``y = s^2 / 2``: a function of ``s`` returning it and
+    its derivatives (as :func:`_curve`)."""
+    from numpy.polynomial import polynomial as P
+
+    c0 = np.concatenate([[0.0], coef])
+    c1 = P.polyder(c0)
+    c2 = P.polyder(c1)
+
+    def curve(s):
+        return P.polyval(s, c0), 0.5 * s ** 2, P.polyval(s, c1), s, P.polyval(s, c2)
+
+    return curve
+
+
+def _project(px, py, curve, s0):
+    """Foot points ``s`` on the (tip-centred, unrotated) curve nearest to points (px, py);
+    ``curve(s)`` returns ``X, Y, X', Y', X''`` (``Y = s^2/2``)."""
     s = s0.copy()
     for _ in range(8):
-        X, Y, X1, Y1, X2 = _curve(s, eps, A)
+        X, Y, X1, Y1, X2 = curve(s)
         g = (X - px) * X1 + (Y - py) * Y1
         gp = X1 ** 2 + Y1 ** 2 + (X - px) * X2 + (Y - py) * 1.0
         gp = np.where(gp > 1e-12, gp, X1 ** 2 + Y1 ** 2)
@@ -285,13 +326,25 @@ def _project(px, py, eps, A, s0):
     return s
 
 
-def _initial_s(px, py, eps, A):
+def _initial_s(px, py, curve, eps):
     """Nearest foot point on a coarse grid of s (robust start for :func:`_project`)."""
     smax = math.sqrt(2 * max(float(np.max(py)), 1.0)) * 1.5 + 3 * eps
     grid = np.linspace(-smax, smax, 801)
-    X, Y = _curve(grid, eps, A)[:2]
+    X, Y = curve(grid)[:2]
     d2 = (px[:, None] - X[None, :]) ** 2 + (py[:, None] - Y[None, :]) ** 2
     return grid[np.argmin(d2, axis=1)]
+
+
+def _blurred_distance(qx, qy, s, curve, s2):
+    """Signed normal distance of points from the curve's mid-level contour under a blur of variance
+    ``2 s2``: the curve displaced toward its centre of curvature by ``s2 kappa(s)``."""
+    X, Y, X1, Y1, X2 = curve(s)
+    norm = np.hypot(X1, Y1)
+    nx, ny = -Y1 / norm, X1 / norm  # left normal: toward the air at the tip
+    dist = (qx - X) * nx + (qy - Y) * ny
+    if s2 > 0:
+        dist = dist - s2 * (X1 * 1.0 - Y1 * X2) / norm ** 3
+    return dist
 
 
 def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
@@ -350,18 +403,14 @@ def fit_cusp_tip(rows: np.ndarray, cols: np.ndarray, *, sigma_px: float = 0.0,
         ct, st = math.cos(tilt), math.sin(tilt)
         dx, dy = px_all - x0, py_all - y0
         qx, qy = ct * dx + st * dy, -st * dx + ct * dy  # into the curve's frame
+
+        def curve(s):
+            return _curve(s, eps, A)
+
         if state["s"] is None:
-            state["s"] = _initial_s(qx, qy, eps, A)
-        s = _project(qx, qy, eps, A, state["s"])
-        state["s"] = s
-        X, Y, X1, Y1, X2 = _curve(s, eps, A)
-        norm = np.hypot(X1, Y1)
-        nx, ny = -Y1 / norm, X1 / norm  # left normal: toward the air at the tip
-        dist = (qx - X) * nx + (qy - Y) * ny
-        if s2 > 0:
-            kap = (X1 * 1.0 - Y1 * X2) / norm ** 3
-            dist = dist - s2 * kap
-        return dist
+            state["s"] = _initial_s(qx, qy, curve, eps)
+        state["s"] = _project(qx, qy, curve, state["s"])
+        return _blurred_distance(qx, qy, state["s"], curve, s2)
 
     p0 = [c0, -r0, math.log(eps0), math.log(A0)] + ([0.0] if fit_tilt else [])
     lA = math.log(A0 if A0 is not None and A0 > 0 else guess[3])
@@ -434,6 +483,165 @@ def fit_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float, where: str
     return fit
 
 
+@dataclass
+class LocalTipFit:
+    """Model-free fit of the edge near its extremum, pixel units (``y`` up = minus row).
+
+    The edge near the tip is the curve ``x = x0 + sum_j c_j s^j`` (``j = 1..degree``),
+    ``y = y0 + s^2/2``: any smooth tip whose height grows monotonically away from it on both sides has
+    this form (``s`` is the signed square root of twice the height above the tip), whatever its shape
+    farther out; the curvature at the tip is ``1/c_1^2``. ``ok`` False: not determined, ``reason``.
+    """
+
+    ok: bool
+    reason: str = ""
+    col: float = math.nan
+    row: float = math.nan
+    kappa_px: float = math.nan
+    kappa_err_px: float = math.nan
+    residual_px: float = math.nan
+    n_points: int = 0
+    window_px: float = math.nan  # height of the window above the tip
+    coef: tuple[float, ...] = ()  # c_2 .. c_degree (a warm start for the next fit)
+
+
+def fit_local_curve(rows: np.ndarray, cols: np.ndarray, *, degree: int = 5, sigma_px: float = 0.0,
+                    guess: tuple[float, float, float], coef: tuple[float, ...] = ()) -> LocalTipFit:
+    """Fit ``x = x0 + sum_{j=1..degree} c_j s^j``, ``y = y0 + s^2/2`` to edge points (orthogonal
+    distance, the blur displacement ``sigma^2 kappa(s)/2`` modelled as in :func:`fit_cusp_tip`).
+
+    ``guess`` is ``(col, row, R)``: the tip and its radius [px]; ``coef`` optional starting values of
+    ``c_2, c_3, ...`` (default 0). Returns a :class:`LocalTipFit` (not checked: see
+    :func:`fit_local_tip`).
+    """
+    px_all = np.asarray(cols, dtype=float)
+    py_all = -np.asarray(rows, dtype=float)
+    c0, r0, R0 = guess
+    s2 = 0.5 * sigma_px ** 2
+    state = {"s": None}
+
+    def unpack(p):
+        return p[0], p[1], np.concatenate([[math.exp(p[2])], p[3:]])
+
+    def residual(p):
+        x0, y0, coef = unpack(p)
+        qx, qy = px_all - x0, py_all - y0
+        curve = _poly_curve(coef)
+        if state["s"] is None:
+            state["s"] = _initial_s(qx, qy, curve, coef[0])
+        state["s"] = _project(qx, qy, curve, state["s"])
+        return _blurred_distance(qx, qy, state["s"], curve, s2)
+
+    start = (list(coef) + [0.0] * degree)[:degree - 1]
+    p0 = np.array([c0, -r0, 0.5 * math.log(max(R0, 0.05))] + start)
+    sol = optimize.least_squares(residual, p0, method="trf", x_scale="jac")
+    x0, y0, coef = unpack(sol.x)
+    r = residual(sol.x)
+    n, m = r.size, sol.x.size
+    kerr = math.nan
+    try:
+        cov = np.linalg.inv(sol.jac.T @ sol.jac) * (np.sum(r ** 2) / max(n - m, 1))
+        kerr = 2.0 / coef[0] ** 2 * math.sqrt(max(cov[2, 2], 0.0))  # d kappa = -2 kappa d log c_1
+    except np.linalg.LinAlgError:
+        pass
+    # the residuals of neighbouring edge points are correlated over about two edge widths: count
+    # independent points, not contour vertices
+    arc = float(np.sum(np.hypot(np.diff(px_all), np.diff(py_all))))
+    n_indep = max(arc / max(2.0 * sigma_px, 1.0), m + 1.0)
+    kerr *= math.sqrt(max(n / n_indep, 1.0))
+    return LocalTipFit(ok=bool(sol.success), reason="" if sol.success else f"fit failed: {sol.message}",
+                       col=float(x0), row=float(-y0), kappa_px=float(coef[0] ** -2.0),
+                       kappa_err_px=float(kerr), residual_px=float(np.sqrt(np.mean(r ** 2))),
+                       n_points=int(n), coef=tuple(float(c) for c in coef[1:]))
+
+
+def _local_fit_capped(edge: Edge, opts: ShadowgraphOptions, max_h: float, sigma: float,
+                      guess: tuple[float, float, float], coef: tuple[float, ...] = ()) -> LocalTipFit:
+    """:func:`fit_local_curve` on the window of ``local_window_radii`` tip radii, at most ``max_h`` px
+    high, the radius iterated from ``guess = (col, row, R)`` (and ``coef``, a warm start)."""
+    rows, cols = edge.rows, edge.cols
+    i_tip = int(np.argmax(rows))
+    need = 4 * (opts.local_degree + 2)
+    R = guess[2]
+    fit = None
+    for _ in range(6):
+        window = min(opts.local_window_radii * R, max_h)
+        seg = _tip_segment(rows, cols, i_tip, window)
+        if seg.stop - seg.start < need:
+            return LocalTipFit(ok=False, reason=f"local tip fit: only {seg.stop - seg.start} edge points "
+                               f"within {window:.1f} px of the tip (need {need})", window_px=window)
+        fit = fit_local_curve(rows[seg], cols[seg], degree=opts.local_degree, sigma_px=sigma,
+                              guess=guess, coef=coef)
+        fit.window_px = window
+        if not (fit.ok and math.isfinite(fit.kappa_px) and fit.kappa_px > 0):
+            return LocalTipFit(ok=False, reason=fit.reason or "local tip fit: no positive curvature",
+                               n_points=fit.n_points, window_px=window)
+        R = 1.0 / fit.kappa_px
+        guess, coef = (fit.col, fit.row, R), fit.coef
+        if abs(min(opts.local_window_radii * R, max_h) - window) < 0.02 * window:
+            break
+    if not (math.isfinite(fit.kappa_err_px) and fit.kappa_err_px < fit.kappa_px):
+        return LocalTipFit(ok=False, reason=f"local tip fit: uncertainty {fit.kappa_err_px:.3g}/px not "
+                           f"below the curvature {fit.kappa_px:.3g}/px", n_points=fit.n_points,
+                           window_px=fit.window_px)
+    return fit
+
+
+def fit_local_tip(edge: Edge, opts: ShadowgraphOptions, *, depth_px: float,
+                  radius_px: float | None = None) -> LocalTipFit:
+    """The model-free tip curvature: :func:`fit_local_curve` on the edge near its lowest point.
+
+    The window is the part of the edge within ``local_window_radii`` (4) tip radii above the tip (the
+    radius is iterated, from ``radius_px`` or a parabola through the lowest 3 px), and at most a
+    fraction of the depth
+    of the tip below the far field: first ``local_depth_fraction``, then larger fractions (up to 2x,
+    then 3x) as long as the curvature on the larger window agrees with every smaller window's within
+    that one's standard error (a larger window is less noisy, but beyond some height the shape of
+    the furrow, no longer that of its tip, sets the edge, and its curvature moves away). Not
+    determined (``ok`` False, with the reason) if the window holds fewer than ``4 (degree + 2)`` edge
+    points, the fit fails, or its standard error is not below the curvature.
+    """
+    rows, cols = edge.rows, edge.cols
+    i_tip = int(np.argmax(rows))
+    sigma = edge.width_px if (opts.blur_correction and math.isfinite(edge.width_px)) else 0.0
+    R = radius_px if radius_px is not None and math.isfinite(radius_px) and radius_px > 0 else math.nan
+    near = (rows[i_tip] - rows) < 3.0
+    if not math.isfinite(R) and np.count_nonzero(near) >= 3:
+        c2 = np.polyfit(cols[near] - cols[i_tip], rows[near], 2)[0]
+        R = 1.0 / abs(2.0 * c2) if c2 != 0 else math.nan
+    if not math.isfinite(R):
+        return LocalTipFit(ok=False, reason="local tip fit: no parabola through the lowest edge points")
+    guess = (float(cols[i_tip]), float(rows[i_tip]), R)
+    coef: tuple[float, ...] = ()
+    accepted: list[LocalTipFit] = []
+    for factor in (1.0, 2.0, 3.0):
+        max_h = min(factor * opts.local_depth_fraction, 1.0) * depth_px
+        if accepted and max_h <= accepted[-1].window_px * 1.05:
+            break  # the window is set by the tip radius, not by the depth
+        fit = _local_fit_capped(edge, opts, max_h, sigma, guess, coef)
+        if not accepted:
+            if not fit.ok:
+                return fit
+        elif not (fit.ok and all(abs(fit.kappa_px - f.kappa_px) <= 0.5 * f.kappa_err_px for f in accepted)):
+            break
+        accepted.append(fit)
+        guess, coef = (fit.col, fit.row, 1.0 / fit.kappa_px), fit.coef
+    best = accepted[-1]
+    # the cubic (the cusp curve's own degree) on the same window is less noisy; it is taken where it
+    # agrees with the full degree within that one's standard error, which it keeps (the cubic's own
+    # error does not include its bias)
+    if opts.local_degree > 3:
+        seg = _tip_segment(rows, cols, i_tip, best.window_px)
+        low = fit_local_curve(rows[seg], cols[seg], degree=3, sigma_px=sigma,
+                              guess=(best.col, best.row, 1.0 / best.kappa_px), coef=best.coef[:1])
+        if low.ok and abs(low.kappa_px - best.kappa_px) <= best.kappa_err_px \
+                and low.kappa_err_px < best.kappa_err_px:
+            low.window_px = best.window_px
+            low.kappa_err_px = best.kappa_err_px
+            return low
+    return best
+
+
 # ----------------------------------------------------------------------------------------------------
 # reference level, profile, one frame
 # ----------------------------------------------------------------------------------------------------
@@ -460,7 +668,7 @@ def edge_row_at(edge: Edge, col: float) -> float:
     return float(np.interp(col, edge.cols[order], edge.rows[order]))
 
 
-def half_profile(edge: Edge, fit: TipFit, ref_row: float, scale: float,
+def half_profile(edge: Edge, fit: "TipFit | LocalTipFit", ref_row: float, scale: float,
                  spacing_px: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """The edge as a half-profile from the tip outward [m], both halves averaged at equal arc length.
 
@@ -511,21 +719,42 @@ def analyse_frame(img: np.ndarray, *, scale: float, ell: float, index: int = 0, 
         ref_row = float(np.polyval(line, col)) if reference is None else edge_row_at(reference, col)
         return FrameResult(index=index, where=where, ok=True, d=(edge.rows[i_tip] - ref_row) * scale,
                            reason=f"flat: no furrow (the lowest point lies {depth:.2f} px below the "
-                           "far field); kappa undefined", tip_col=col, tip_row=float(edge.rows[i_tip]),
+                           "far field); kappa undefined", kappa_reason="flat frame: no tip",
+                           tip_col=col, tip_row=float(edge.rows[i_tip]),
                            ref_row=ref_row, edge_width_px=edge.width_px,
                            edge=edge if keep_edge else None)
-    fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=opts.a0 * math.sqrt(ell / scale))
+    A0 = opts.a0 * math.sqrt(ell / scale)
+    fit = fit_tip(edge, opts, depth_px=depth, where=where, A0=A0)
+    local = fit_local_tip(edge, opts, depth_px=depth, radius_px=1.0 / fit.kappa_px)
+    tip_col, tip_row = (local.col, local.row) if local.ok else (fit.col, fit.row)
     if reference is None:
-        ref_row = float(np.polyval(line, fit.col))
+        ref_row = float(np.polyval(line, tip_col))
     else:
-        ref_row = edge_row_at(reference, fit.col)
-    d = (fit.row - ref_row) * scale
+        ref_row = edge_row_at(reference, tip_col)
+    d = (tip_row - ref_row) * scale
     ell_px = ell / scale
-    a = fit.A / math.sqrt(ell_px)
-    px, py = half_profile(edge, fit, ref_row, scale)
-    return FrameResult(index=index, where=where, ok=True, d=d, kappa=fit.kappa_px / scale,
-                       kappa_err=fit.kappa_err_px / scale, a=a, a_err=fit.A_err / math.sqrt(ell_px),
-                       tip_col=fit.col, tip_row=fit.row, ref_row=ref_row, edge_width_px=edge.width_px,
-                       fit_residual_px=fit.residual_px, fit_points=fit.n_points,
-                       window_px=fit.window_px, profile_x=px, profile_y=py,
-                       edge=edge if keep_edge else None)
+    a, a_err = fit.A / math.sqrt(ell_px), fit.A_err / math.sqrt(ell_px)
+    a_reason = ""
+    if abs(math.log(fit.A / A0)) > 7.0 - 1e-3:
+        a_reason = "cusp opening at the bound of its fit (the window does not constrain it)"
+    elif not (math.isfinite(a_err) and 0 < a_err < a):
+        a_reason = f"cusp opening not determined (a = {a:.3g} +- {a_err:.3g})"
+    if a_reason:
+        a, a_err = math.nan, math.nan
+    kappa_cusp, kappa_cusp_err = fit.kappa_px / scale, fit.kappa_err_px / scale
+    cusp_reason = ""
+    if not (math.isfinite(kappa_cusp_err) and kappa_cusp_err < kappa_cusp):
+        cusp_reason = "cusp-shape fit: its uncertainty is not below the curvature"
+        kappa_cusp, kappa_cusp_err = math.nan, math.nan
+    px, py = half_profile(edge, local if local.ok else fit, ref_row, scale)
+    return FrameResult(index=index, where=where, ok=True, d=d,
+                       kappa=local.kappa_px / scale if local.ok else math.nan,
+                       kappa_err=local.kappa_err_px / scale if local.ok else math.nan,
+                       kappa_reason=local.reason, kappa_cusp=kappa_cusp,
+                       kappa_cusp_err=kappa_cusp_err, kappa_cusp_reason=cusp_reason, a=a,
+                       a_err=a_err, a_reason=a_reason,
+                       tip_col=tip_col, tip_row=tip_row, ref_row=ref_row,
+                       edge_width_px=edge.width_px, fit_residual_px=fit.residual_px,
+                       fit_points=fit.n_points, window_px=fit.window_px,
+                       local_window_px=local.window_px, local_points=local.n_points,
+                       profile_x=px, profile_y=py, edge=edge if keep_edge else None)
