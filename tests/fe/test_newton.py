@@ -8,7 +8,7 @@ equilibrium that Newton reports must be it.
 import numpy as np
 import pytest
 
-from crease.scenarios.block.model import BlockDomain, CreaseModel, MeshOptions, _Stretch
+from crease.scenarios.block.model import BlockDomain, CreaseModel, FoldGrading, _Stretch
 from crease.errors import ConvergenceError
 from crease.fe.newton import Border, Newton, NewtonOptions
 
@@ -16,7 +16,7 @@ from crease.fe.newton import Border, Newton, NewtonOptions
 @pytest.fixture(scope="module")
 def block():
     return CreaseModel(BlockDomain(fold_reference_length=0.05),
-                       MeshOptions(tip_size=1e-2, cusp_size=1e-2, layer_width=4.0, max_size=0.2))
+                       FoldGrading(tip_size=1e-2, cusp_size=1e-2, layer_width=4.0, max_size=0.2))
 
 
 def _exact_error(model, stretch):

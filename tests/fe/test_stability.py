@@ -4,13 +4,13 @@ loses stability between 0.55 and 0.545; the continuum at Biot's 0.544.)"""
 
 import ngsolve as ngs
 
-from crease.scenarios.block.model import CreaseModel, MeshOptions
+from crease.scenarios.block.model import CreaseModel, FoldGrading
 from crease.geometry.block import BlockDomain
 from crease.fe.stability import StabilityAnalysis
 
 
 def _block(stretch):
-    model = CreaseModel(BlockDomain(fold_reference_length=0.05), MeshOptions(tip_size=1e-3, cusp_size=1e-2))
+    model = CreaseModel(BlockDomain(fold_reference_length=0.05), FoldGrading(tip_size=1e-3, cusp_size=1e-2))
     model.set_homogeneous(stretch)
     return model
 

@@ -155,6 +155,7 @@ class Newton:
         self._out = state.vec.CreateVector()
         self.timing = {"assembly": 0.0, "factorisation": 0.0, "residual": 0.0}
         self.inverse_name = self.options.inverse
+        self.external: np.ndarray | None = None  # nodal forces beside the Lagrangian's (release of a constraint)
         self.set_fixed(np.zeros(0, dtype=int))
 
     # --- free and fixed DOFs -------------------------------------------------------------------
@@ -171,11 +172,15 @@ class Newton:
 
     # --- residual and merit --------------------------------------------------------------------
     def residual(self) -> np.ndarray:
-        """The full residual R(x) (a view, overwritten by the next evaluation)."""
+        """The full residual R(x) - f (a view, overwritten by the next evaluation); ``f`` is the
+        ``external`` force vector (None: no external forces)."""
         t = time.perf_counter()
         self.form.Apply(self.state.vec, self._res)
         self.timing["residual"] += time.perf_counter() - t
-        return self._res.FV().NumPy()
+        r = self._res.FV().NumPy()
+        if self.external is not None:
+            r -= self.external
+        return r
 
     def merit(self, border: Border | None = None) -> tuple[float, float]:
         """(merit, g): sqrt(|R_f|^2 + (w g)^2) and the border's g (0 without a border)."""
@@ -231,7 +236,10 @@ class Newton:
             for refinement in range(2):
                 lin = np.where(self.free, self._apply(self.form.mat, x), 0.0) - b
                 rel = float(np.linalg.norm(lin)) / nb
-                if not (rel > LINEAR_RTOL) or refinement == 1:
+                if not math.isfinite(rel):
+                    rel = math.inf
+                    break
+                if rel <= LINEAR_RTOL or refinement == 1:
                     break
                 x -= self._apply(inv, lin)
         self.timing["factorisation"] += time.perf_counter() - t
@@ -367,7 +375,12 @@ class Newton:
         of the free DOFs, du_f = -K_ff^-1 (R_f + K_fd delta_d)."""
         self._assemble()
         rhs = self.residual() + self._apply(self.form.mat, delta)
-        du, _ = self._solve_checked(self.factorise(), rhs)
+        du, lin = self._solve_checked(self.factorise(), rhs)
+        if lin > LINEAR_RTOL:
+            self._switch_solver(f"predictor: linear residual {lin:.1e}")
+            du, lin = self._solve_checked(self.factorise(), rhs)
+        if not lin <= LINEAR_RTOL:
+            raise ConvergenceError(f"predictor: the linear solve failed (relative residual {lin:.1e})")
         self.vec[:] += delta - np.where(self.free, du, 0.0)
 
     def solve_fixed_to(self, target: np.ndarray, fixed: np.ndarray, *, step: int | None = None,

@@ -1,6 +1,6 @@
 r"""The fold T-C of a crease: where it is, how long it is, and how the solution behaves at its two ends.
 
-Conventions (DESIGN.md 2, paper Fig. 4): half-model ``x >= 0``; the reference fold is the segment
+Conventions (paper Fig. 4): half-model ``x >= 0``; the reference fold is the segment
 ``0 <= X <= X_C`` of the top surface ``Y = 0``; T is the corner ``(0, 0)`` and goes to ``(0, y_T)``; C
 goes to ``(0, y_C)`` on the symmetry line; the fold length is ``L = y_C - y_T``. Above C the free surface
 leaves the line as a cusp, ``y - y_C = (a x)^{2/3}`` (x from the symmetry line, y from C, up positive).
@@ -12,8 +12,10 @@ formulation does *not* impose (SP): the reference corner T with the fold pinned 
 (bilateral, frictionless) is resolved by a mesh graded towards T, and :func:`tip_fields` measures how
 the computed stretches and pressure approach (SP) as R -> 0 (docs/crease.md, "The fold tip T").
 
-Everything here reads a solved :class:`crease.scenarios.block.model.CreaseModel` (mesh, state, contact surface)
-and returns numpy arrays; lengths are in the model's unit (H), tractions in units of mu.
+Everything here reads a solved creased model (the block's ``CreaseModel``, the inclusion's
+``InclusionCrease``): its ``mesh``, ``state``, ``residual()``, the contact surfaces ``contact`` (u_x) and
+``contact_y`` on ``fold|top``, ``fold_reference_length`` X_C, ``surface_height`` (the reference height
+of the surface) and ``mesh_options.cusp_size``; lengths are in the model's unit, tractions in mu.
 """
 
 from __future__ import annotations
@@ -59,14 +61,14 @@ def surface_nodes(model, vec=None):
     uy_m = 0.5 * (uy_v[ea] + uy_v[eb]) - by / 8.0
     X = np.concatenate([c.vertex_X, c.mid_X])
     x = X + np.concatenate([ux_v, ux_m])
-    y = np.concatenate([uy_v, uy_m])  # Y = 0 on the top surface
+    y = model.surface_height + np.concatenate([uy_v, uy_m])
     o = np.argsort(X, kind="stable")
     return X[o], x[o], y[o]
 
 
 def fold_observables(model, residual=None) -> FoldObservables:
     """Positions of T and C, L, the profile above C and the normal traction along T-C."""
-    xc = model.domain.fold_reference_length
+    xc = model.fold_reference_length
     X, x, y = surface_nodes(model)
     tol = 1e-12 * max(xc, 1e-300)
     iT = int(np.argmin(np.abs(X)))
@@ -111,7 +113,7 @@ def edge_intensity_fit(s, t, s_min: float, s_max: float) -> tuple[float, float, 
 
 def _edge_window(model, window):
     """Distances to C of the fold's contact nodes (vertices, midpoints) and the mask of the fit window."""
-    xc = model.domain.fold_reference_length
+    xc = model.fold_reference_length
     c = model.contact
     s = xc - np.concatenate([c.vertex_X, c.mid_X])
     h_c = model.mesh_options.cusp_size * xc
@@ -164,7 +166,7 @@ def tip_fields(model, R, *, angle: float = np.pi / 4) -> TipFields:
     import ngsolve as ngs
 
     R = np.asarray(R, dtype=float)
-    X, Y = R * np.sin(angle), -R * np.cos(angle)
+    X, Y = R * np.sin(angle), model.surface_height - R * np.cos(angle)
     ux, uy, p = (model.state.components[i] for i in range(3))
     mesh = model.mesh
     pts = mesh(X, Y)

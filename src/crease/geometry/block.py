@@ -1,4 +1,4 @@
-"""The compressed block with a crease at X = 0 (DESIGN.md section 2, paper Fig. 4), half-model.
+"""The compressed block with a crease at X = 0 (paper Fig. 4), half-model.
 
 Reference domain, in units of the block size H: the rectangle ``0 <= X <= W, -D <= Y <= 0`` with
 ``W = H/2`` (the whole block, both halves, is ``H`` wide) and ``D = H`` deep. The top surface ``Y = 0``
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 
 import netgen.occ as occ
 import ngsolve as ngs
-from netgen.meshing import MeshingParameters, Pnt
 
 from crease.errors import ConfigError
+from crease.geometry.grading import FoldGrading, surface_layer
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,65 +61,18 @@ class BlockDomain:
             raise ConfigError(f"block: the fold reference length {xc:g} must be below half the half-width {w:g}")
 
 
-def block_mesh(domain: BlockDomain, *, tip_size: float = 1e-3, cusp_size: float = 1e-6,
-               fold_size: float = 0.05, layer_size: float = 0.05, layer_depth: float = 0.2,
-               layer_width: float = 10.0, max_size: float = 0.1, grading: float = 0.25) -> ngs.Mesh:
-    """Mesh of the half-block; ``tip_size``, ``cusp_size``, ``fold_size``, ``layer_size``, ``layer_depth``
-    and ``layer_width`` in units of X_C, ``max_size`` in units of H.
-
-    The top is covered out to ``layer_width * X_C`` (at most the half-width) by a layer
-    ``layer_depth * X_C`` deep meshed isotropically at ``layer_size * X_C``, and from there to the wall by
-    a graded layer whose element size and depth grow in proportion to X. Why (docs/crease.md, items 5-12):
-    next to the crease the free surface is compressed, and where the surface elements grow abruptly (the
-    end of a refined band along the edge, or of a uniform layer) it creased at the mesh scale and every
-    solve stopped there.
-    """
+def block_mesh(domain: BlockDomain, grading: FoldGrading) -> ngs.Mesh:
+    """Mesh of the half-block, graded towards T and C and under the surface (``crease.geometry.grading``;
+    sizes in units of X_C, ``max_size`` in H)."""
     domain.validate()
-    xc, w, d = domain.fold_reference_length, domain.half_width, domain.depth
-    h0 = layer_size * xc
-    dl = layer_depth * xc
-    xl = min(layer_width * xc, w)
-    # beyond xl the layer goes on to the wall, graded: element size h0 X / xl, depth dl X / xl
-    dw = dl * w / xl
-    if not 0.0 < dw < 0.5 * d:
-        raise ConfigError(f"block: the surface layer depth {dw:g} at the wall must be in (0, D/2)")
-    if not xl > xc:
-        raise ConfigError(f"block: the surface layer must reach beyond C (layer width {xl:g} <= X_C {xc:g})")
+    w, d = domain.half_width, domain.depth
+    layer = surface_layer(domain.fold_reference_length, top=0.0, width=w, options=grading, max_depth=0.5 * d)
     wp = occ.WorkPlane()
-    wp.MoveTo(0, -d).LineTo(w, -d, "bottom").LineTo(w, -dw, "wall")
-    if xl < w:
-        wp.LineTo(xl, -dl)
-    wp.LineTo(0, -dl).LineTo(0, -d, "axis")
-    faces = [wp.Face()]
-    wp = occ.WorkPlane()
-    wp.MoveTo(0, -dl).LineTo(xl, -dl)
-    if xl < w:
-        wp.LineTo(xl, 0)
-    else:
-        wp.LineTo(w, 0, "wall")
-    wp.LineTo(xc, 0, "top").LineTo(0, 0, "fold").LineTo(0, -dl, "axis")
-    inner = wp.Face()
-    inner.maxh = h0
-    faces.append(inner)
-    if xl < w:
-        wp = occ.WorkPlane()
-        wp.MoveTo(xl, -dl).LineTo(w, -dw).LineTo(w, 0, "wall").LineTo(xl, 0, "top").LineTo(xl, -dl)
-        faces.append(wp.Face())
-    shape = occ.Glue(faces)
-    for edge in shape.edges:
-        if edge.name == "fold":
-            edge.maxh = fold_size * xc
-    shape.vertices.Nearest((0.0, 0.0, 0.0)).maxh = tip_size * xc
-    shape.vertices.Nearest((xc, 0.0, 0.0)).maxh = cusp_size * xc
+    wp.MoveTo(0, -d).LineTo(w, -d, "bottom")
+    for x, y, name in layer.body_top():
+        wp.LineTo(x, y, name)
+    wp.LineTo(0, -d, "axis")
+    shape = occ.Glue([wp.Face(), *layer.faces])
+    layer.grade(shape)
     geo = occ.OCCGeometry(shape, dim=2)
-    mp = MeshingParameters(maxh=max_size, grading=grading)
-    # the graded part of the layer: element size h0 X / xl, on lines through its depth
-    n_lines = max(2, int(round(layer_depth / layer_size)))
-    x = xl
-    while x < w * (1 - 1e-12):
-        x1 = min(x * 1.25, w)
-        for k in range(n_lines + 1):
-            f = k / n_lines
-            mp.RestrictHLine(Pnt(x, -f * dl * x / xl, 0.0), Pnt(x1, -f * dl * x1 / xl, 0.0), h0 * x / xl)
-        x = x1
-    return ngs.Mesh(geo.GenerateMesh(mp=mp))
+    return ngs.Mesh(geo.GenerateMesh(mp=layer.meshing_parameters()))

@@ -1,4 +1,4 @@
-"""The liquid-inclusion slab (DESIGN.md section 2), half-model with the symmetry axis at X = 0.
+"""The liquid-inclusion slab, half-model with the symmetry axis at X = 0.
 
 Reference domain, in units of ell: the rectangle [0, W] x [0, H] minus the disk of radius R centred on
 the axis at height c, with H = 1 + c + R so that the top of the inclusion lies a distance 1 (= ell) below
@@ -15,9 +15,11 @@ import math
 from dataclasses import dataclass
 
 import netgen.occ as occ
+import numpy as np
 import ngsolve as ngs
 
 from crease.errors import ConfigError
+from crease.geometry.grading import FoldGrading, surface_layer
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -55,6 +57,17 @@ class InclusionDomain:
         # circle minus the segment below y = 0
         theta = 2.0 * math.acos(c / r)
         return full - 0.5 * r**2 * (theta - math.sin(theta))
+
+    def wall_midpoints(self, a, b, mids):
+        """The chord midpoints ``mids`` of the edges a-b, with those of the inclusion wall's edges (both ends
+        on the circle) moved onto the circle (where the curved mesh has them)."""
+        c = np.array([0.0, self.center_height])
+        on = (np.abs(np.hypot(*(a - c).T) - self.radius) < 1e-9 * self.radius) & \
+             (np.abs(np.hypot(*(b - c).T) - self.radius) < 1e-9 * self.radius)
+        out = mids.copy()
+        d = mids[on] - c
+        out[on] = c + d * (self.radius / np.hypot(d[:, 0], d[:, 1]))[:, None]
+        return out
 
     def validate(self) -> None:
         if not self.radius > 0:
@@ -123,5 +136,35 @@ def inclusion_mesh(
         max_size = min(0.5, 0.25 * h)
     geo = occ.OCCGeometry(shape, dim=2)
     mesh = ngs.Mesh(geo.GenerateMesh(maxh=max_size, grading=grading))
+    mesh.Curve(order)
+    return mesh
+
+
+def inclusion_crease_mesh(domain: InclusionDomain, fold_reference_length: float, grading: FoldGrading, *,
+                          layer_extent: float = 3.0, inclusion_size: float | None = None,
+                          order: int = 2) -> ngs.Mesh:
+    """Mesh of the slab for a crease on the axis: the free surface split at X_C into ``fold`` and
+    ``top``, graded towards T (the surface point on the axis) and C, with the surface layer of
+    ``crease.geometry.grading`` out to ``layer_extent`` from the axis (sizes in units of X_C; ``max_size``
+    and ``layer_extent`` in ell): beyond a few ell the furrow no longer compresses the surface."""
+    domain.validate()
+    w, h, r, c = domain.half_width, domain.thickness, domain.radius, domain.center_height
+    layer = surface_layer(fold_reference_length, top=h, width=w, options=grading,
+                          max_depth=0.5 * (h - (c + r)), extent=layer_extent)
+    wp = occ.WorkPlane()
+    wp.MoveTo(0, 0).LineTo(w, 0, "bottom")
+    for x, y, name in layer.body_top():
+        wp.LineTo(x, y, name)
+    wp.LineTo(0, 0, "axis")
+    disk = occ.Circle((0, c), r).Face()
+    disk.edges.name = "inclusion"
+    shape = occ.Glue([wp.Face() - disk, *layer.faces])
+    if inclusion_size is None:
+        inclusion_size = min(0.05, 0.05 * r * math.pi)
+    for edge in shape.edges:
+        if edge.name == "inclusion":
+            edge.maxh = inclusion_size
+    layer.grade(shape)
+    mesh = ngs.Mesh(occ.OCCGeometry(shape, dim=2).GenerateMesh(mp=layer.meshing_parameters()))
     mesh.Curve(order)
     return mesh

@@ -84,7 +84,7 @@ def test_fold_solution_at_T_is_approached_under_refinement(coarse_crease):
     """(SP) is not imposed at T: as the mesh is refined there (1e-3 ... 1e-6 X_C, carried from the
     coarse crease), the principal stretches near T go to sqrt2 and 1/sqrt2, the stretch along the fold
     to 1/sqrt2, and p + (3/2) ln r becomes constant, down to a few elements from T."""
-    from crease.scenarios.block.model import MeshOptions
+    from crease.scenarios.block.model import FoldGrading
     from crease.fold.observables import tip_fields
 
     xc = coarse_crease.domain.fold_reference_length
@@ -93,7 +93,7 @@ def test_fold_solution_at_T_is_approached_under_refinement(coarse_crease):
     errors, model = [], coarse_crease
     for tip in (1e-3, 1e-4, 1e-5, 1e-6):
         if tip != model.mesh_options.tip_size:
-            model = model.carried_to(mesh_options=MeshOptions(tip_size=tip, cusp_size=1e-2))
+            model = model.carried_to(mesh_options=FoldGrading(tip_size=tip, cusp_size=1e-2))
         assert abs(edge_intensity(model)) < 1e-10
         e = []
         for ang in angles:

@@ -10,7 +10,7 @@ stretches sqrt2 and 1/sqrt2, p = -(3/2) ln r + const.
 import numpy as np
 import pytest
 
-from crease.scenarios.block.model import CreaseModel, MeshOptions
+from crease.scenarios.block.model import CreaseModel, FoldGrading
 from crease.fold.observables import fold_observables, tip_fields
 from crease.geometry.block import BlockDomain
 
@@ -19,7 +19,7 @@ XC = 0.05
 
 @pytest.fixture(scope="module")
 def seeded():
-    model = CreaseModel(BlockDomain(fold_reference_length=XC), MeshOptions(tip_size=1e-3, cusp_size=1e-2))
+    model = CreaseModel(BlockDomain(fold_reference_length=XC), FoldGrading(tip_size=1e-3, cusp_size=1e-2))
     model.seed(0.75)
     return model
 
@@ -75,7 +75,7 @@ def test_bilateral_fold_energy_and_edge_intensity_fall_towards_the_maxwell_point
     K = 0, the Maxwell point ~0.646). Both |K| and Delta E must fall as lambda falls towards it."""
     from crease.fold.observables import edge_intensity
 
-    model = CreaseModel(BlockDomain(fold_reference_length=XC), MeshOptions(tip_size=1e-3, cusp_size=1e-2))
+    model = CreaseModel(BlockDomain(fold_reference_length=XC), FoldGrading(tip_size=1e-3, cusp_size=1e-2))
     model.seed(0.75)
     K, dE = [], []
     for lam in (0.75, 0.74, 0.73, 0.72, 0.71, 0.70):

@@ -44,6 +44,7 @@ from crease.fe.newton import Border, Newton, NewtonOptions
 from crease.errors import ConvergenceError
 from crease.fold.observables import edge_intensity_functional
 from crease.geometry.block import BlockDomain, block_mesh
+from crease.geometry.grading import FoldGrading
 from crease.scenarios.block.config import VANISHING_STRETCH
 from crease.fe.materials import NeoHookean
 
@@ -69,35 +70,18 @@ def homogeneous_energy(stretch: float, area: float, mu: float = 1.0) -> float:
     return 0.5 * mu * (stretch**2 + stretch**-2 - 2.0) * area
 
 
-@dataclass
-class MeshOptions:
-    """Mesh grading, sizes in units of the reference fold length X_C (``max_size`` in H)."""
-
-    tip_size: float = 1e-3
-    cusp_size: float = 1e-6
-    fold_size: float = 0.05
-    layer_size: float = 0.05
-    layer_depth: float = 0.2
-    layer_width: float = 10.0
-    max_size: float = 0.1
-    grading: float = 0.25
-
-
 class CreaseModel:
     """Spaces, Lagrangian, contact surface and the two solvers for one mesh of the creased block."""
 
-    def __init__(self, domain: BlockDomain, mesh_options: MeshOptions | None = None,
+    def __init__(self, domain: BlockDomain, mesh_options: FoldGrading | None = None,
                  material: NeoHookean | None = None, options: NewtonOptions | None = None,
                  surface_tension: float = 0.0):
         self.domain = domain
-        self.mesh_options = mesh_options or MeshOptions()
+        self.mesh_options = mesh_options or FoldGrading()
         self.material = material or NeoHookean()
         mo = self.mesh_options
         t = time.perf_counter()
-        self.mesh = block_mesh(domain, tip_size=mo.tip_size, cusp_size=mo.cusp_size, fold_size=mo.fold_size,
-                               layer_size=mo.layer_size, layer_depth=mo.layer_depth, layer_width=mo.layer_width,
-                               max_size=mo.max_size,
-                               grading=mo.grading)
+        self.mesh = block_mesh(domain, mo)
         self.mesh_time = time.perf_counter() - t
         mesh = self.mesh
         self.body = Body(mesh, geometry="plane", material=self.material, dirichlet_x="axis|wall",
@@ -128,6 +112,13 @@ class CreaseModel:
         self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
 
     # --- state -----------------------------------------------------------------------------------
+    #: the reference height of the free surface (T is at (0, 0))
+    surface_height = 0.0
+
+    @property
+    def fold_reference_length(self) -> float:
+        return self.domain.fold_reference_length
+
     @property
     def ndof(self) -> int:
         return self.space.ndof
@@ -180,7 +171,7 @@ class CreaseModel:
         inputs; the DOF count is checked) and the state restored."""
         meta = {k: np.asarray(v).item() for k, v in arrays.items() if k != "vec"}
         vec = np.asarray(arrays["vec"])
-        mo = MeshOptions(**{k: meta[k] for k in MeshOptions.__dataclass_fields__})
+        mo = FoldGrading(**{k: meta[k] for k in FoldGrading.__dataclass_fields__})
         domain = BlockDomain(fold_reference_length=meta["fold_reference_length"],
                              half_width=meta["half_width"], depth=meta["depth"])
         model = cls(domain, mo, surface_tension=meta["surface_tension"], **kwargs)
@@ -319,7 +310,7 @@ class CreaseModel:
         tv, _ = self.contact.nodal_tractions(self.residual())
         return float(tv[self.cusp_vertex])
 
-    def carried_to(self, domain: BlockDomain | None = None, mesh_options: MeshOptions | None = None,
+    def carried_to(self, domain: BlockDomain | None = None, mesh_options: FoldGrading | None = None,
                    *, scale: float = 1.0, stretch_guess: float | None = None) -> "CreaseModel":
         """A model on a new mesh (finer at C, or for another fold length) whose state is this one carried
         over by the similarity map (``transfer_state``) and solved again for ``K = 0``.
@@ -350,7 +341,7 @@ class CreaseModel:
                                f"{len(failures)} meshes ({failures[0]})", reason="fold solve")
 
 
-def mesh_variants(options: MeshOptions, count: int = 3):
+def mesh_variants(options: FoldGrading, count: int = 3):
     """``options`` and ``count - 1`` neighbouring meshes (the end of the uniform surface layer moved by
     1 %, 2 %, ...): the same discretisation of the same crease on another netgen mesh.
 
@@ -470,7 +461,7 @@ def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
     to ``cusp_size`` and ``tip_size``."""
     model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        MeshOptions(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
+                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch)
     model.solve_equilibrium()
     return refine_crease(model, cusp_size, tip_size)
@@ -486,7 +477,7 @@ def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None =
     tip_size = tip if tip_size is None else tip_size
     while cusp > cusp_size * (1 + 1e-9) or tip > tip_size * (1 + 1e-9):
         cusp, tip = max(cusp / 10.0, cusp_size), max(tip / 10.0, tip_size)
-        model = model.carried_to(mesh_options=MeshOptions(tip_size=tip, cusp_size=cusp))
+        model = model.carried_to(mesh_options=FoldGrading(tip_size=tip, cusp_size=cusp))
     return model
 
 

@@ -47,6 +47,7 @@ class InclusionModel:
     inclusion: InclusionModelName = "liquid"
     order: int = 2
     material: Material = NeoHookean()
+    free_surface: str = "top"  # the boundary (or boundaries, "fold|top") that carries the surface tension
 
     def __post_init__(self) -> None:
         liquid = self.inclusion == "liquid"
@@ -59,7 +60,7 @@ class InclusionModel:
                          multipliers=("inclusion",) if liquid else ())
         self.v_target = ngs.Parameter(self.reference_volume)
         if self.surface_tension:
-            self.body.add_surface_tension(self.surface_tension, "top")
+            self.body.add_surface_tension(self.surface_tension, self.free_surface)
         if self.wall_tension and liquid:
             self.body.add_surface_tension(self.wall_tension, "inclusion")
         if liquid:

@@ -1,0 +1,215 @@
+r"""The crease on the furrow: the slab over the liquid inclusion with a self-contacting fold on the axis.
+
+Plane strain, units of ell and mu. The free surface near the axis, the reference segment
+``0 <= X <= X_C`` of the top (``fold``), lies on the symmetry line in the creased state (frictionless
+self-contact, bilateral on T-C); beyond C (``top``) it is free. As for the compressed block
+(``crease.scenarios.block.model``), X_C is prescribed, so that the mesh is graded where C is, and the
+load is the unknown: here the inclusion volume V, fixed by the edge intensity at C, ``K = 0`` (the
+Signorini end of the contact), in a bordered Newton solve. The inclusion pressure P stays the
+multiplier of the volume. Surface tension acts on the whole free surface, the fold included (the faces
+in contact keep their surface energy: no adhesion).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+import ngsolve as ngs
+
+from crease.errors import ConvergenceError
+from crease.fe.contact import ContactMetrics, ContactSurface
+from crease.fe.materials import Material, NeoHookean
+from crease.fe.newton import Border, Newton, NewtonOptions
+from crease.fe.transfer import interpolate
+from crease.fold.observables import edge_intensity, edge_intensity_functional
+from crease.geometry.grading import FoldGrading
+from crease.geometry.inclusion import InclusionDomain, inclusion_crease_mesh
+from crease.scenarios.furrow.model import InclusionModel
+
+log = logging.getLogger(__name__)
+
+#: element sizes at C and T (units of X_C) for seeding and following the crease branch
+COARSE_CUSP = 1e-2
+COARSE_TIP = 1e-3
+
+
+class InclusionCrease:
+    """Spaces, Lagrangian, contact surfaces and solvers for one mesh of the creased slab."""
+
+    def __init__(self, domain: InclusionDomain, fold_reference_length: float, grading: FoldGrading | None = None,
+                 *, material: Material | None = None, surface_tension: float = 0.0, wall_tension: float = 0.0,
+                 options: NewtonOptions | None = None, layer_extent: float = 3.0):
+        self.domain = domain
+        self._xc = float(fold_reference_length)
+        self.mesh_options = grading or FoldGrading(tip_size=COARSE_TIP, cusp_size=COARSE_CUSP, max_size=0.5)
+        self.material = material or NeoHookean()
+        self.surface_tension, self.wall_tension = float(surface_tension), float(wall_tension)
+        self.layer_extent = layer_extent
+        t = time.perf_counter()
+        self.mesh = inclusion_crease_mesh(domain, self._xc, self.mesh_options, layer_extent=layer_extent)
+        self.mesh_time = time.perf_counter() - t
+        self.model = InclusionModel(mesh=self.mesh, domain=domain, geometry="plane",
+                                    surface_tension=self.surface_tension, wall_tension=self.wall_tension,
+                                    material=self.material, free_surface="fold|top")
+        self.body = self.model.body
+        self.space, self.state, self.lagrangian = self.body.space, self.body.state, self.body.lagrangian
+        self.vx, self.vy = self.space.components[0], self.space.components[1]
+        self.contact = ContactSurface(self.vx, "fold|top", offset=0, weight=2.0, mu=self.material.mu)
+        self.contact_y = ContactSurface(self.vy, "fold|top", offset=self.body.offset(1), weight=2.0)
+        self.fold_nodes = self.contact.vertex_X <= self._xc * (1 + 1e-9)
+        self.cusp_vertex = int(np.argmin(np.abs(self.contact.vertex_X - self._xc)))
+        self.options = options or NewtonOptions(atol=1e-11, rtol=1e-11, max_iterations=40)
+        self.newton = Newton(self.lagrangian, self.state, self.options)
+        self.last_solve: dict | None = None
+
+    # --- the creased-model interface of crease.fold.observables --------------------------------
+    @property
+    def fold_reference_length(self) -> float:
+        return self._xc
+
+    @property
+    def surface_height(self) -> float:
+        return self.domain.thickness
+
+    @property
+    def ndof(self) -> int:
+        return self.space.ndof
+
+    @property
+    def vec(self) -> np.ndarray:
+        return self.body.vec
+
+    def residual(self) -> np.ndarray:
+        return self.body.residual()
+
+    def energy(self) -> float:
+        return self.body.energy()
+
+    def contact_metrics(self) -> ContactMetrics:
+        return self.contact.metrics(self.vec, self.residual(), self._xc)
+
+    # --- the load ------------------------------------------------------------------------------
+    @property
+    def volume_fraction(self) -> float:
+        """V/V0, the prescribed volume (the bordered solves change it)."""
+        return float(self.model.v_target.Get()) / self.model.reference_volume
+
+    def set_volume_fraction(self, fraction: float) -> None:
+        self.model.v_target.Set(fraction * self.model.reference_volume)
+
+    # --- the fold ------------------------------------------------------------------------------
+    def _fold_fixed(self) -> np.ndarray:
+        self.contact.set_active(self.fold_nodes)
+        return self.contact.fixed_dofs()
+
+    def seed_from(self, furrow, *, steps: int = 10) -> None:
+        """A first creased state from the furrow state ``furrow`` (an ``InclusionModel``) at its volume:
+        interpolate it, move the fold surface (both components) along straight lines onto the symmetry
+        line, ``(x(X), y(X)) -> (0, y_T + X/sqrt2)`` with ``y_T`` the furrow's tip lowered by X_C/sqrt2
+        (the fold solution's T for a fold of X_C), then release its tangential motion."""
+        interpolate(furrow.body, self.body, midpoints=self.domain.wall_midpoints)
+        self.model.v_target.Set(float(furrow.v_target.Get()))
+        self.newton.set_fixed([])
+        self.newton.solve()  # the furrow on this mesh
+        xc = self._xc
+        fx = self._fold_fixed()
+        cy = self.contact_y
+        cy.set_active(self.fold_nodes)
+        fy = cy.fixed_dofs()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        tip = int(np.argmin(cy.vertex_X))
+        u_tip = self.vec[cy.vertex_dofs[tip] + cy.offset]
+        target[cy.vertex_dofs[self.fold_nodes] + cy.offset] = (u_tip - xc / math.sqrt(2.0)
+                                                               + cy.vertex_X[self.fold_nodes] / math.sqrt(2.0))
+        target[fy[int(self.fold_nodes.sum()):]] = 0.0  # straight in X: no bubbles
+        fixed = np.concatenate([fx, fy])
+        start, final = self.vec[fixed].copy(), target[fixed].copy()
+        self.newton.set_fixed(fixed)
+        for f in np.linspace(1.0 / steps, 1.0, steps):
+            self.newton.solve_fixed_to(start + f * (final - start), fixed)
+        self.release(fy, steps=steps)
+
+    def release(self, dofs: np.ndarray, *, steps: int = 10) -> None:
+        """Free the held DOFs ``dofs`` gradually: their reactions become external forces ramped to zero."""
+        fixed_rest = self._fold_fixed()
+        reactions = np.zeros(self.ndof)
+        reactions[dofs] = self.body.residual()[dofs]
+        self.newton.set_fixed(fixed_rest)
+        try:
+            for f in np.linspace(1.0 - 1.0 / steps, 0.0, steps):
+                self.newton.external = f * reactions
+                self.newton.solve()
+        finally:
+            self.newton.external = None
+
+    def follow_volume(self, fraction: float):
+        """The fold held (bilateral), the volume moved to ``fraction`` V0 and solved."""
+        fx = self._fold_fixed()
+        self.newton.set_fixed(fx)
+        backup = self.vec.copy()
+        old = self.volume_fraction
+        self.set_volume_fraction(fraction)
+        try:
+            return self.newton.solve()
+        except ConvergenceError:
+            self.vec[:] = backup
+            self.set_volume_fraction(old)
+            raise
+
+    def solve_fold(self, *, intensity_target: float = 0.0) -> dict:
+        """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``K = intensity_target``
+        at C, the inclusion volume the extra unknown. Returns a report dict; raises ConvergenceError."""
+        fx = self._fold_fixed()
+        target = self.vec.copy()
+        self.contact.impose(target)
+        self.vec[fx] = target[fx]
+        self.newton.set_fixed(fx)
+        a = edge_intensity_functional(self)
+        a_full = np.zeros(self.ndof)
+        a_full[: a.size] = a
+        b = np.zeros(self.ndof)
+        b[self.body.offset(3)] = 1.0  # R_P = V_target - V(u)
+        border = Border(parameter=self.model.v_target, target=intensity_target, residual_functional=a_full,
+                        load_gradient=b, weight=self._xc)
+        t0 = time.perf_counter()
+        try:
+            rep = self.newton.solve(border=border)
+        except ConvergenceError as exc:
+            raise ConvergenceError(f"fold solve: {exc}", reason="fold solve") from None
+        self.last_solve = {"iterations": rep.iterations, "merit": rep.residual, "volume_fraction": self.volume_fraction,
+                           "converged_by": rep.converged_by, "history": rep.history,
+                           "wall_s": time.perf_counter() - t0}
+        return self.last_solve
+
+    def solve_equilibrium(self, *, first_step: float = 0.002, approach: float = 0.2,
+                          direction: float | None = None) -> dict:
+        """From a seeded fold, follow V with the fold held until K has come to ``approach`` times its
+        seeded value (or changed sign), then solve ``K = 0`` with V the unknown.
+
+        ``direction``: the sign of the change of V/V0 that brings K towards 0 (default: deflate if the
+        seeded K < 0, a contact pulled open at C; inflate if K > 0)."""
+        k_seed = edge_intensity(self)
+        sign = direction if direction is not None else (-1.0 if k_seed < 0 else 1.0)
+        frac, step = self.volume_fraction, first_step
+        while True:
+            if abs(edge_intensity(self)) <= approach * abs(k_seed):
+                break
+            try:
+                self.follow_volume(frac + sign * step)
+            except ConvergenceError:
+                step *= 0.5
+                if step < 1e-7:
+                    raise ConvergenceError(f"crease: the fold could not be followed beyond V/V0 = {frac:.6f}",
+                                           reason="fold path") from None
+                continue
+            frac = self.volume_fraction
+            k = edge_intensity(self)
+            log.debug("fold path: V/V0 %.6f, K %.4e", frac, k)
+            if np.sign(k) != np.sign(k_seed):
+                break
+            step = min(2 * step, 0.02)
+        return self.solve_fold()
