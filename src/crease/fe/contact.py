@@ -16,7 +16,7 @@ imposed at the vertices *and* at the edge midpoints of the contact boundary, and
 the vertices: an edge whose two vertices are active is active as a whole (vertex values and bubble
 fixed so that ``g = 0`` at its three nodes, hence along it). A midpoint of an edge with an inactive vertex
 that would penetrate activates both vertices (the edge). This is the fix for the measured failure of
-a vertex-only active set with P2 (DESIGN.md 5: midpoints between an active and an inactive vertex
+a vertex-only active set with P2 (midpoints between an active and an inactive vertex
 penetrated by 2e-5): the penetration is then zero along every active edge, to round-off.
 
 Multiplier. The contact force on DOF ``i`` is the reaction ``R_i = dL/du_i`` of the Lagrangian ``L`` at

@@ -12,7 +12,7 @@ infinite and shift-invert about omega = 0 (scipy ``eigsh``) finds only the const
 has units of mu / ell^2; it crosses zero where the branch loses stability (a bifurcation, or a limit
 point of the volume-controlled path).
 
-Limitation (measured, session 2): shift-invert about zero returns the eigenvalues *nearest* zero. On the
+Limitation (measured): shift-invert about zero returns the eigenvalues *nearest* zero. On the
 compressed block at lambda = 0.545 these are 0.76, 3.11, 7.01, 12.5 mu/H^2 while mesh-scale modes at
 -549, -258, -199 exist, so a state reached by a jump can be called stable when it is not. Along a
 continuation path an eigenvalue that crosses zero is caught as it passes near zero. A second solve with
@@ -20,7 +20,7 @@ a far negative shift at every state (tried) returned negative values on stable f
 made (a shift near -0.05 kappa^2 is, once a mode has gone unstable: below).
 
 Those far negative values are genuine eigenvalues of the *discrete* constrained Hessian, and they are
-mesh-scale (measured, session 4): the flat block at lambda = 0.70, stable in the continuum and with
+mesh-scale (measured): the flat block at lambda = 0.70, stable in the continuum and with
 50 and 114 mu/H^2 nearest zero, has eigenvalues -9.5e3, -6.0e4, -1.1e5, -1.7e5 mu/H^2 (mode size about
 1/sqrt(|omega|) ~ the elements) and, by Sylvester's inertia of the 14k-DOF saddle matrix (dense count:
 1726 negative eigenvalues against 1634 multipliers), 92 of them. This is the spurious pressure
@@ -29,10 +29,10 @@ CMAME 2005). It does not spoil the equilibria (they converge under refinement, d
 rules out an inertia (determinant-sign) count as a stability test: the physical modes are the ones
 nearest zero, followed continuously along the path. A mode local to a sharp tip, whose eigenvalue
 scales as mu kappa^2 with the L2 mass, leaves that window within a step of crossing zero (seen past the
-volume minimum of a furrow, session 4), so a negative eigenvalue seen once marks the branch unstable
+volume minimum of a furrow), so a negative eigenvalue seen once marks the branch unstable
 from there on. It is followed with a second shift (``track_shift``, set by the continuation once a
 negative eigenvalue has been seen or a minimum of V passed): measured past the minimum of V of the R/ell = 2 furrow
-(gamma/(mu ell) = 0.008, 19.6k DOFs, session 5), the tip mode's eigenvalue is -18.5, -80.6, -232,
+(gamma/(mu ell) = 0.008, 19.6k DOFs), the tip mode's eigenvalue is -18.5, -80.6, -232,
 -465 mu/ell^2 at kappa*ell = 45, 62, 98, 154 (about -0.02 mu kappa^2), its largest displacement at
 X = 0.035 ... 0.009 ell from the tip, and no other negative eigenvalue lies in [-5500, 0] mu/ell^2 on
 either side of the minimum (the spurious mixed-element modes of the flat block are not there).
