@@ -10,6 +10,10 @@ Two markers are replaced in every page before it is rendered:
     ``fold`` those that are not fields of their config: ``--out``, ``--force``, ``--threads``, ...).
 
 An unknown class or command fails the build.
+
+Some docstrings are written in reStructuredText, which the API reference (Markdown) does not read; the
+rendered pages get their math roles and directives (``:math:`x```, ``.. math::``) as math and their
+cross-reference roles (``:mod:`x```, ``:func:`x```, ...) as code.
 """
 
 from __future__ import annotations
@@ -23,6 +27,9 @@ from mkdocs.exceptions import PluginError
 
 OPTIONS = re.compile(r"<!--\s*options:\s*([\w.]+):(\w+)\s*-->")
 COMMAND = re.compile(r"<!--\s*command-options:\s*([\w ]+?)\s*-->")
+RST_MATH = re.compile(r":math:<code>(.*?)</code>", re.S)
+RST_MATH_BLOCK = re.compile(r"<p>\.\. math::\s*(.*?)</p>", re.S)
+RST_ROLE = re.compile(r":(?:mod|func|class|meth|attr|data|obj|exc):(<code>)")
 
 
 def on_config(config, **kwargs):
@@ -85,3 +92,11 @@ def command_table(path: str) -> str:
 def on_page_markdown(markdown, page, config, files, **kwargs):
     markdown = OPTIONS.sub(lambda m: options_table(m.group(1), m.group(2)), markdown)
     return COMMAND.sub(lambda m: command_table(m.group(1)), markdown)
+
+
+def on_page_content(html, page, config, files, **kwargs):
+    if not page.file.src_uri.startswith("api/"):
+        return html
+    html = RST_MATH_BLOCK.sub(lambda m: f'<div class="arithmatex">\\[{m.group(1)}\\]</div>', html)
+    html = RST_MATH.sub(lambda m: f'<span class="arithmatex">\\({m.group(1)}\\)</span>', html)
+    return RST_ROLE.sub(r"\1", html)
