@@ -71,9 +71,11 @@ def test_pages_are_user_documentation():
 
 
 def test_rendered_pages_say_no_session(site):
+    # the API pages too: they render the docstrings
     for html in site.rglob("*.html"):
         text = re.sub(r"<[^>]+>", " ", html.read_text())
         assert not re.search(r"\bsessions?\b", text, re.IGNORECASE), html
+        assert "../shared" not in text and "DESIGN.md" not in text, f"{html} points outside the repository"
 
 
 def test_examples_shown_are_run_by_the_suite():
