@@ -5,6 +5,10 @@ site_description: >-
 docs_dir: docs
 site_dir: site
 strict: true
+validation:
+  links:
+    anchors: warn
+    unrecognized_links: warn
 
 # docs/notes/ keeps the measurement logs of how the results were found; it is not part of the site
 exclude_docs: |
