@@ -85,7 +85,8 @@ def command_table(path: str) -> str:
             default = ", ".join(str(v) for v in default)
         if p.required:
             default = "required"
-        rows.append(f"| {name} | {getattr(p, 'help', '') or ''} | {default} |")
+        cells = [str(getattr(p, "help", "") or ""), str(default)]
+        rows.append(f"| {name} | " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(rows)
 
 
