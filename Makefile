@@ -5,7 +5,7 @@ STAMP := $(VENV)/.installed
 TESTSTAMP := $(VENV)/.installed-test
 DOCSTAMP := $(VENV)/.installed-docs
 
-.PHONY: demo test docs bench clean venv
+.PHONY: demo test docs docs-figures bench clean venv
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -34,6 +34,29 @@ test: $(TESTSTAMP)
 # the site, from docs/ and the docstrings, into site/; --strict: any warning fails the build
 docs: $(DOCSTAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --site-dir site
+
+# the figures in docs/figures/, remade from the runs the pages show (about 8 minutes on 2 cores)
+DOCRUNS := runs/docs
+docs-figures: $(STAMP)
+	MPLBACKEND=agg $(BIN)/crease theory exponents --stretch 0.8 --out $(DOCRUNS)/exponents
+	MPLBACKEND=agg $(BIN)/crease theory similarity --a 1.0 --out $(DOCRUNS)/similarity
+	MPLBACKEND=agg $(BIN)/crease synth shadowgraph --out $(DOCRUNS)/synth-sg
+	MPLBACKEND=agg $(BIN)/crease analyze shadowgraph $(DOCRUNS)/synth-sg/shadowgraph.tif --scale 10 --ell 2.4 \
+		--out $(DOCRUNS)/exp-sg --no-progress
+	MPLBACKEND=agg $(BIN)/crease fold --out $(DOCRUNS)/fold --no-progress
+	MPLBACKEND=agg $(BIN)/crease fold --stretch-range 0.626 0.646 6 --cusp-size 1e-2 --tip-size 1e-3 \
+		--out $(DOCRUNS)/fold-branch --no-progress
+	MPLBACKEND=agg $(BIN)/crease furrow --preset sharpening --radius 4.8 --surface-tension 0.0192 \
+		--wall-tension 0.2 --control tip --out $(DOCRUNS)/furrow-pdms --no-progress
+	cp $(DOCRUNS)/exponents/figures/determinant.png docs/figures/determinant.png
+	cp $(DOCRUNS)/similarity/figures/similarity.png docs/figures/similarity.png
+	cp $(DOCRUNS)/exp-sg/figures/laws.png docs/figures/experiment-laws.png
+	cp $(DOCRUNS)/exp-sg/figures/profiles.png docs/figures/experiment-profiles.png
+	cp $(DOCRUNS)/fold/figures/crease.png docs/figures/crease.png
+	cp $(DOCRUNS)/fold-branch/figures/branch.png docs/figures/crease-branch.png
+	cp $(DOCRUNS)/furrow-pdms/figures/tip_stretch.png docs/figures/furrow-tip-stretch.png
+	cp $(DOCRUNS)/furrow-pdms/figures/curvature.png docs/figures/furrow-curvature.png
+	cp $(DOCRUNS)/furrow-pdms/figures/profiles.png docs/figures/furrow-profiles.png
 
 bench: $(STAMP)
 	MPLBACKEND=agg $(BIN)/python benchmarks/run.py --out benchmarks/results.json
