@@ -323,6 +323,13 @@ class Job:
     def finished_summary(self) -> dict[str, Any]:
         return json.loads(self.run.summary.read_text())
 
+    def done(self) -> dict[str, Any] | None:
+        """The summary of the finished run of this configuration (status 'done', logged), else None."""
+        if self.status != "done":
+            return None
+        log.info("%s holds this finished run (--force reruns it)", self.run.path)
+        return self.finished_summary()
+
     def finish(self, summary: dict[str, Any]) -> dict[str, Any]:
         """Write the summary (last) and remove the checkpoint; the branch and fields are written before."""
         io.write_json_atomic(self.run.summary, summary)

@@ -37,6 +37,7 @@ SCENARIOS = {
     "furrow": ("crease.scenarios.furrow.config:FurrowConfig", "crease.cli.furrow"),
     "fold": ("crease.scenarios.block.config:CreaseConfig", "crease.cli.fold"),
     "cycle": ("crease.scenarios.cycle.config:CycleConfig", "crease.cli.cycle"),
+    "stability": ("crease.scenarios.stability.config:StabilityConfig", "crease.cli.stability"),
     "reproduce": ("crease.reproduce.config:ReproduceConfig", "crease.cli.reproduce"),
 }
 
@@ -83,6 +84,7 @@ _SUBAPPS = [
     ("crease.cli.furrow", "app", None),
     ("crease.cli.fold", "app", None),
     ("crease.cli.cycle", "app", None),
+    ("crease.cli.stability", "app", None),
     ("crease.cli.reproduce", "app", None),
     ("crease.theory.cli", "app", "theory"),
     ("crease.experiment.cli", "analyze_app", "analyze"),

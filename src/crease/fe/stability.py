@@ -249,3 +249,52 @@ class StabilityAnalysis:
         n = self.model.space.ndof
         op = _FreeOperator(self.model.lagrangian.mat, self.free, n)
         return np.array([float(x @ op.apply(x)) / float(x @ (self.mass @ x)) for x in self._modes.T])
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """The lowest constrained eigenvalues (ascending, mu / ell^2) and their modes (columns, whole space:
+    displacements, and the multipliers that make each a stationary point, K x + B^T y = omega M x)."""
+
+    eigenvalues: np.ndarray
+    modes: np.ndarray
+
+
+def constrained_spectrum(lagrangian: ngs.BilinearForm, space: ngs.FESpace, state: ngs.GridFunction, *,
+                         displacements: tuple[int, ...] = (0, 1), count: int = 3) -> Spectrum:
+    """The ``count`` lowest eigenvalues of the Hessian of ``lagrangian`` at ``state`` on the null space of
+    its constraints, by a dense solve (a small model: every eigenvalue is found, none missed).
+
+    The components ``displacements`` carry the L2 mass; the others are multipliers (the constraint rows
+    B of the Hessian). With Z an orthonormal basis of null(B), omega are the eigenvalues of
+    (Z^T K Z, Z^T M Z): unlike shift-invert about zero (:class:`StabilityAnalysis`), this is a count of
+    all of them.
+    """
+    import scipy.linalg as sl
+
+    lagrangian.AssembleLinearization(state.vec)
+    full = _scipy(lagrangian.mat).toarray()
+    if not np.any(np.triu(full, 1)):  # symmetric storage (``symmetric=True``): the lower triangle only
+        full = full + np.tril(full, -1).T
+    u, v = space.TnT()
+    mass = ngs.BilinearForm(space)
+    mass += sum(u[i] * v[i] for i in displacements) * ngs.dx
+    mass.Assemble()
+    free = np.array(list(space.FreeDofs()), dtype=bool)
+
+    def dofs(components):
+        idx = np.concatenate([np.arange(space.Range(i).start, space.Range(i).stop) for i in components])
+        return idx[free[idx]]
+
+    iu = dofs(displacements)
+    im = dofs([i for i in range(len(space.components)) if i not in displacements])
+    K, B = full[np.ix_(iu, iu)], full[np.ix_(im, iu)]
+    M = _scipy(mass.mat).toarray()[np.ix_(iu, iu)]
+    Z = sl.null_space(B)
+    omega, y = sl.eigh(Z.T @ K @ Z, Z.T @ M @ Z, subset_by_index=[0, min(count, Z.shape[1]) - 1])
+    x = Z @ y
+    # the multipliers of each mode: least squares of B^T m = omega M x - K x (exact in the continuum)
+    mult = np.linalg.lstsq(B.T, M @ x * omega - K @ x, rcond=None)[0]
+    modes = np.zeros((space.ndof, omega.size))
+    modes[iu], modes[im] = x, mult
+    return Spectrum(eigenvalues=omega, modes=modes)

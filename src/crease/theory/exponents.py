@@ -53,6 +53,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from crease.errors import ConfigError
+from crease.theory.layer import half_space_stretch
 
 Convention = Literal["paper", "map"]
 
@@ -93,31 +94,29 @@ def biot_stretch(convention: Convention = "paper") -> float:
     A free surface of an incompressible neo-Hookean solid in plane strain, compressed along the
     surface by :math:`\lambda_1` with :math:`\lambda_2 = 1/\lambda_1` across, is unstable when
     :math:`\zeta = \lambda_1/\lambda_2 = \lambda_1^2` solves :math:`\zeta^3 + \zeta^2 + 3\zeta - 1 = 0`
-    (:math:`\lambda_1 \approx 0.5437`). In the paper convention :math:`\lambda = 1/\lambda_1`, i.e.
-    :math:`t = \lambda^2` solves :math:`t^3 - 3t^2 - t - 1 = 0` (:math:`\lambda \approx 1.839`).
+    (:math:`\lambda_1 \approx 0.5437`; derived in :mod:`crease.theory.layer`). In the paper convention
+    :math:`\lambda = 1/\lambda_1`, i.e. :math:`t = \lambda^2` solves :math:`t^3 - 3t^2 - t - 1 = 0`
+    (:math:`\lambda \approx 1.839`).
 
     Returns
     -------
     float
         The critical stretch (``"paper"``: about 1.839; ``"map"``: about 0.5437).
     """
-    roots = np.roots([1.0, 1.0, 3.0, -1.0])
-    real = roots[np.abs(roots.imag) < 1e-12].real
-    zeta = float(real[real > 0.0][0])
-    lam_along = np.sqrt(zeta)
-    return float(1.0 / paper_stretch(lam_along, convention))
+    return float(1.0 / paper_stretch(half_space_stretch("plane"), convention))
 
 
 def equibiaxial_biot_stretch() -> float:
-    r"""The Biot stretch of a free surface compressed equally in both of its directions (about 0.6662).
+    r"""The Biot stretch of a free surface compressed equally in both of its directions (about 0.6661).
 
     For an incompressible neo-Hookean solid the surface mode in the plane of :math:`\lambda_1` and the
     normal stretch :math:`\lambda_3` goes unstable at the same ratio :math:`\lambda_1/\lambda_3 = \zeta`
     as in plane strain (:func:`biot_stretch`); with :math:`\lambda_1 = \lambda_2 = \lambda`,
-    :math:`\lambda_3 = \lambda^{-2}`, so :math:`\lambda = \zeta^{1/3}`. This is the tip of an
-    axisymmetric furrow, whose surface is compressed alike radially and around the axis.
+    :math:`\lambda_3 = \lambda^{-2}`, so :math:`\lambda = \zeta^{1/3}` (:mod:`crease.theory.layer`).
+    This is the tip of an axisymmetric furrow, whose surface is compressed alike radially and around the
+    axis.
     """
-    return float(biot_stretch("map") ** (2.0 / 3.0))
+    return half_space_stretch("equibiaxial")
 
 
 def reference_angle(theta, stretch: float, convention: Convention = "paper"):
