@@ -97,6 +97,7 @@ nav:
       - The crease: crease.md
       - The furrow: furrow.md
       - The hysteresis loop: cycle.md
+      - The flat layer's instability: stability.md
   - Known limits: limits.md
   - API reference:
       - api/index.md
@@ -113,6 +114,7 @@ nav:
       - crease.theory.exponents: api/theory-exponents.md
       - crease.theory.fold_solution: api/theory-fold-solution.md
       - crease.theory.fits: api/theory-fits.md
+      - crease.theory.layer: api/theory-layer.md
       - crease.analysis.furrow: api/analysis-furrow.md
       - crease.analysis.block: api/analysis-block.md
       - crease.reproduce: api/reproduce.md

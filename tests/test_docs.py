@@ -38,7 +38,8 @@ def site(tmp_path_factory) -> Path:
 def test_docs_build_strict(site):
     for page in ("index.html", "install/index.html", "method/index.html", "run-directory/index.html",
                  "results/index.html", "reports/reproduce-quick.html", "tutorials/reproduce/index.html",
-                 "crease/index.html", "furrow/index.html", "cycle/index.html", "limits/index.html",
+                 "crease/index.html", "furrow/index.html", "cycle/index.html", "stability/index.html",
+                 "limits/index.html",
                  "api/fe-newton/index.html"):
         assert (site / page).stat().st_size > 0, page
     assert not (site / "notes").exists()
@@ -53,11 +54,14 @@ def test_option_tables_come_from_the_code(site):
     from crease.scenarios.block.config import CreaseConfig
     from crease.scenarios.cycle.config import CycleConfig
     from crease.scenarios.furrow.config import FurrowConfig
+    from crease.scenarios.stability.config import StabilityConfig
 
     commands = typer.main.get_command(crease.cli.app).commands
-    for command, cls in (("furrow", FurrowConfig), ("fold", CreaseConfig), ("cycle", CycleConfig),
-                         ("reproduce", ReproduceConfig)):
-        html = (site / "tutorials" / command / "index.html").read_text()
+    for command, cls, page in (("furrow", FurrowConfig, "tutorials/furrow"), ("fold", CreaseConfig, "tutorials/fold"),
+                               ("cycle", CycleConfig, "tutorials/cycle"),
+                               ("reproduce", ReproduceConfig, "tutorials/reproduce"),
+                               ("stability", StabilityConfig, "stability")):
+        html = (site / page / "index.html").read_text()
         assert "<!-- options:" not in html and "<!-- command-options:" not in html
         cli = {o for p in commands[command].params for o in p.opts}
         assert {"--out", "--force", "--threads"} <= cli
