@@ -124,3 +124,13 @@ def tangent_timings(newton, repeats: int = 3) -> dict:
         out[f"{name}_factor_s"] = t_fac
         out[f"{name}_usable"] = bool(np.all(np.isfinite(newton._apply(inv, rhs))))
     return out
+
+
+def run_in_temporary(prefix: str, run) -> tuple[dict, float]:
+    """``(run(DIR), wall seconds)`` with DIR a run directory in a temporary directory removed after."""
+    import tempfile
+
+    t = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
+        summary = run(Path(tmp) / "run")
+    return summary, time.perf_counter() - t
