@@ -1,5 +1,6 @@
 """``figures/stability.png`` from a saved ``crease stability`` run: (a) lambda_c(kH), finite elements on the
-exact curve, with the half-space value and the thin-layer law; (b) the modes across the layer.
+exact curve, with the half-space value and the thin-layer law; (b) the modes across the layer, on the
+exact ones.
 
 Reads only ``branch.nc`` of the run directory.
 """
@@ -48,6 +49,8 @@ def build_stability_figure(run: Path | str):
         color = f"C{n}"
         ax_b.plot(ds.mode_a.values[i][ok], Y[ok], "-", color=color, label=rf"$a(Y)$, $kH = {kh[i]:.3g}$")
         ax_b.plot(ds.mode_b.values[i][ok], Y[ok], "--", color=color, label=rf"$b(Y)$, $kH = {kh[i]:.3g}$")
+        for name in ("exact_mode_a", "exact_mode_b"):
+            ax_b.plot(ds[name].values[i][ok], Y[ok], ":", color="k", lw=0.8, label="exact determinant's mode")
     ax_b.axvline(0.0, color="0.7", lw=0.8)
     ax_b.set_xlabel(r"mode $u_x = a\,\sin kX$, $u_y = b\,\cos kX$")
     ax_b.set_ylabel(r"$Y/H$ (base at 0, free surface at 1)")

@@ -146,3 +146,21 @@ def thin_layer_wavenumber() -> float:
 def thin_layer_stretch(kh, base: Base = "plane"):
     """The thin-layer law lambda_c = stretch_of_ratio(kH / q_*), its leading order as kH -> 0 (1)."""
     return stretch_of_ratio(np.asarray(kh, dtype=float) / thin_layer_wavenumber(), base)
+
+
+def layer_mode(zeta: float, kh: float, Y) -> tuple[np.ndarray, np.ndarray]:
+    """The marginal mode (a(Y), b(Y)) of the layer at a zero ``zeta`` of its determinant: the displacement
+    a sin kX along the surface and b cos kX across it at the reference height Y (units of H), normalised
+    to max |(a, b)| = 1 with b(1) > 0.
+
+    With psi = phi(y) sin k_c x, u_x = phi'(y) sin k_c x and u_y = -k_c phi cos k_c x, with phi the null
+    vector of :func:`layer_matrix`, s = k_c y = k Y / zeta and k_c x = k X.
+    """
+    q = kh / zeta
+    rates = np.array([1.0, -1.0, zeta, -zeta])
+    coef = np.linalg.svd(layer_matrix(zeta, kh))[2][-1]
+    s = np.asarray(Y, dtype=float)[:, None] * q
+    f = np.exp(np.where(rates > 0, rates * (s - q), rates * s))
+    a, b = (f * rates) @ coef, -(f @ coef)
+    scale = max(np.abs(a).max(), np.abs(b).max()) * (1.0 if b[-1] >= 0 else -1.0)
+    return a / scale, b / scale

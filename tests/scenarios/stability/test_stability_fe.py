@@ -50,6 +50,18 @@ def test_thin_layer_trend():
     assert 0 < layer.half_space_stretch() - fe[-1] < 2e-7
 
 
+@pytest.mark.parametrize("kh", [0.1, 1.0, 10.0])
+def test_mode_is_the_exact_one(kh):
+    zeta = float(layer.stretch_ratio(layer.layer_stretch(kh)))
+    err = []
+    for n in (16, 32):
+        m = critical(kh, n)
+        a, b = layer.layer_mode(zeta, kh, m.Y)
+        err.append(max(np.abs(m.a - a).max(), np.abs(m.b - b).max()))
+    # measured 1.7e-5 at most on 32 elements, order 3.5-3.9 from 16 to 32 (P2 at the nodes and midpoints)
+    assert err[1] < 2e-5 and err[0] / err[1] > 2**3
+
+
 def test_equibiaxial_mode_is_the_plane_one():
     # the incremental problem depends on zeta = lambda_1/lambda_n and kH only: at the two bases' own
     # lambda_c the modes agree, although lambda_3 (1 or lambda) enters the FE energy

@@ -27,11 +27,13 @@ EXACT_POINTS = 120
 
 
 def marginal_record(m: Marginal, base: str, dofs: int) -> dict:
-    """One wavenumber's record: lambda_c by FE and exactly, the deformed wavenumber, the mode."""
+    """One wavenumber's record: lambda_c by FE and exactly, the deformed wavenumber, the mode (FE and exact)."""
     zeta = float(layer.stretch_ratio(m.stretch, base))
-    return {"wavenumber": m.kh, "critical_stretch": m.stretch, "exact_stretch": layer.layer_stretch(m.kh, base),
+    exact = layer.layer_stretch(m.kh, base)
+    a, b = layer.layer_mode(float(layer.stretch_ratio(exact, base)), m.kh, m.Y)
+    return {"wavenumber": m.kh, "critical_stretch": m.stretch, "exact_stretch": exact,
             "current_wavenumber": m.kh / zeta, "unloaded_eigenvalue": m.unloaded_eigenvalue, "dofs": dofs,
-            "mode_Y": m.Y, "mode_a": m.a, "mode_b": m.b, "mode_c": m.c}
+            "mode_Y": m.Y, "mode_a": m.a, "mode_b": m.b, "mode_c": m.c, "exact_mode_a": a, "exact_mode_b": b}
 
 
 def solve_wavenumber(kh: float, config: StabilityConfig) -> dict:
@@ -89,6 +91,8 @@ def records_to_dataset(records: list[dict], config: StabilityConfig):
         "mode_a": ((("step", "node"), ragged("mode_a")), "1", "mode: u_x = a(Y) sin kX (max |(a, b)| = 1)"),
         "mode_b": ((("step", "node"), ragged("mode_b")), "1", "mode: u_y = b(Y) cos kX, b(1) > 0"),
         "mode_c": ((("step", "node"), ragged("mode_c")), "mu/H", "mode: pressure p0 + c(Y) cos kX"),
+        "exact_mode_a": ((("step", "node"), ragged("exact_mode_a")), "1", "a(Y) of the exact determinant's mode"),
+        "exact_mode_b": ((("step", "node"), ragged("exact_mode_b")), "1", "b(Y) of the exact determinant's mode"),
         "exact_wavenumber": ((("curve",), kh_exact), "1/H", "kH of the exact curve"),
         "exact_curve": ((("curve",), lam_exact), "1", "lambda_c(kH) from the exact determinant"),
     }
