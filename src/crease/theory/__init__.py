@@ -6,6 +6,8 @@
   D(alpha, lambda) of its boundary conditions and its zeros, eqs. (bi)-(integral).
 * :mod:`crease.theory.fold_solution`: the exact fold solution at T, eq. (SP).
 * :mod:`crease.theory.fits`: the scaling-law fits, eqs. (divergence) and (L), and free power laws.
+* :mod:`crease.theory.layer`: the flat state's linear instability, Biot's half-space values and the
+  bonded layer's determinant (``crease stability``).
 
 See ``docs/theory.md`` and ``docs/theory-cusp-exponents.md``.
 """

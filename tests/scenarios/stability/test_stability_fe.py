@@ -101,3 +101,23 @@ def test_run_directory(tmp_path, monkeypatch):
     assert summary["critical_stretch"] == float(ds.critical_stretch.values[-1])
     assert summary["half_space"]["stretch"] == layer.half_space_stretch()
     assert job.run_stability(cfg, out) == summary  # finished: reported, not rerun
+
+
+def test_critical_wavenumber_inside_the_sweep_is_refined(monkeypatch):
+    # a dispersion with a maximum inside the sweep (a compliant substrate would give one): the bounded
+    # minimisation finds it between the neighbours of the sweep's best point; at an end it is null
+    from crease.scenarios.stability import job
+    from crease.scenarios.stability.config import StabilityConfig
+
+    def law(kh):
+        return 0.5 - 0.01 * (np.log(kh) - np.log(2.2)) ** 2
+
+    monkeypatch.setattr(job, "solve_wavenumber", lambda kh, config: {"critical_stretch": law(kh)})
+    cfg = StabilityConfig(wavenumbers=(0.5, 8.0, 5))
+    records = [{"wavenumber": k, "critical_stretch": law(k)} for k in cfg.wavenumber_values()]
+    found = job.critical_over_wavenumbers(records, cfg)
+    assert found["critical_wavenumber"] == pytest.approx(2.2, rel=1e-5)
+    assert found["critical_stretch"] == pytest.approx(0.5, abs=1e-12)
+    falling = [{"wavenumber": r["wavenumber"], "critical_stretch": -r["wavenumber"]} for r in records]
+    edge = job.critical_over_wavenumbers(falling, cfg)
+    assert edge["critical_wavenumber"] is None and "smallest kH" in edge["reason"]
