@@ -486,7 +486,9 @@ class Newton:
                 done = to
                 last_good = vec.copy()
                 frac = min(2 * frac, 1.0 - done) if done < 1.0 else frac
+                log.debug("fixed DOFs moved %.4g of the way (%d iterations)", done, rep.iterations)
             except ConvergenceError:
+                log.debug("fixed DOFs: the step to %.4g of the way failed, halved", to)
                 vec[:] = last_good
                 frac *= 0.5
                 if frac < 0.5**max_bisections:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
@@ -240,7 +240,7 @@ class CycleRun:
         volume found by K = 0."""
         from crease.fold.creased import solved_on_a_mesh
         from crease.geometry.grading import mesh_variants
-        from crease.scenarios.furrow.crease import InclusionCrease
+        from crease.scenarios.furrow.crease import SEED_TIP, InclusionCrease
 
         cfg, furrow = self.cfg, self.furrow
         i_seed = self.transition["seed_state"]
@@ -248,11 +248,12 @@ class CycleRun:
         furrow.v_target.Set(float(self.furrow_volumes[i_seed]))
 
         def seeded(grading):
-            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, grading, material=cfg.gel,
+            coarse = replace(grading, tip_size=max(SEED_TIP, grading.tip_size))  # pushed on a coarser T
+            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, coarse, material=cfg.gel,
                                      wall_tension=cfg.wall_tension_nd)
             crease.seed_from(furrow)
             crease.solve_equilibrium()
-            return crease
+            return crease.carried_to(grading=grading)
 
         crease = solved_on_a_mesh(mesh_variants(cfg.crease_grading), seeded,
                                   f"the seed of X_C = {cfg.seed_fold_length:g} ell")
@@ -379,8 +380,6 @@ def refined_crease_fits(crease, size: float) -> dict:
     measuring on each mesh how the stretches near T approach the fold solution (SP) (``tip_stretch_error``),
     then fit the cusp above C and the traction along T-C
     (``crease.analysis.block.cusp_fits``)."""
-    from dataclasses import replace
-
     from crease.analysis.block import cusp_fits
 
     model = crease
