@@ -128,8 +128,13 @@ def write_dataset_atomic(path: Path, ds: xr.Dataset) -> None:
     """Write an xarray dataset to NetCDF4 (h5netcdf engine).
 
     The file is built in memory and written by Python: HDF5 writing a file itself crashes the process
-    (SIGSEGV) when the disk is full or a file-size limit is reached, instead of raising."""
-    data = ds.to_netcdf(engine="h5netcdf")
+    (SIGSEGV) when the disk is full or a file-size limit is reached, instead of raising. It runs on
+    dask's synchronous scheduler: with a Dask client about (a study's, on its workers too) xarray would
+    take a distributed lock, which an in-memory file cannot have."""
+    import dask
+
+    with dask.config.set(scheduler="synchronous"):
+        data = ds.to_netcdf(engine="h5netcdf")
     _atomic_write(Path(path), lambda p: p.write_bytes(data))
 
 

@@ -84,6 +84,7 @@ _SUBAPPS = [
     ("crease.cli.fold", "app", None),
     ("crease.cli.cycle", "app", None),
     ("crease.cli.reproduce", "app", None),
+    ("crease.cli.study", "app", None),
     ("crease.theory.cli", "app", "theory"),
     ("crease.experiment.cli", "analyze_app", "analyze"),
     ("crease.experiment.cli", "synth_app", "synth"),

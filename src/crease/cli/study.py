@@ -1,0 +1,117 @@
+"""``crease study``: a scenario over a grid of parameters on Dask (``crease.study``), and ``--status``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from crease.cli.common import reporting
+from crease.errors import ConfigError
+
+app = typer.Typer()
+
+
+class Display:
+    """One rich display: points done / failed / running of the total, and a line per running point
+    with its own progress (its last checkpoint step)."""
+
+    def __init__(self, total: int):
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self.console = Console(stderr=True)
+        self.bar = Progress(TextColumn("{task.description}"), BarColumn(bar_width=20), MofNCompleteColumn(),
+                            TimeElapsedColumn(), console=self.console, transient=False)
+        self.total = self.bar.add_task("points", total=total)
+        self.lines: dict[str, int] = {}
+        self.reported: set[str] = set()
+
+    def __call__(self, states, running: dict[str, str]) -> None:
+        done = sum(st.status == "done" for st in states)
+        failed = [st for st in states if st.status == "failed"]
+        self.bar.update(self.total, completed=done + len(failed),
+                        description=f"done {done}  failed {len(failed)}  running "
+                                    f"{sum(t != 'waiting' for t in running.values())}")
+        for st in failed:
+            if st.point.name not in self.reported:
+                self.reported.add(st.point.name)
+                self.bar.console.print(f"point {st.point.name} failed: {st.reason}", markup=False,
+                                       highlight=False)
+        for name in list(self.lines):
+            if running.get(name, "waiting") == "waiting":
+                self.bar.remove_task(self.lines.pop(name))
+        for name, text in running.items():
+            if text == "waiting":
+                continue
+            if name not in self.lines:
+                self.lines[name] = self.bar.add_task("", total=None)
+            self.bar.update(self.lines[name], description=f"  {name}: {text}"[:100])
+
+
+def report(summary: dict, out: Path) -> None:
+    if summary.get("found_finished"):
+        typer.echo(f"{out} holds this finished study: {summary['points']} points, {summary['done']} done "
+                   f"(--force reruns it)")
+        typer.echo(f"results: {out}/ ({summary['dataset']}, summary.json, points/)")
+        return
+    typer.echo(f"{summary['points']} points: {summary['done']} done ({summary['reused']} found finished), "
+               f"{summary['failed']} failed; {summary['timing']['wall_s']:.1f} s")
+    for f in summary["failures"]:
+        typer.echo(f"failed: {f['point']}: {f['reason']}")
+    typer.echo(f"results: {out}/ ({summary['dataset']}, summary.json, points/)")
+
+
+def print_status(status: dict) -> None:
+    state = ("running" if status["running_now"] else "finished" if status["finished"] else "unfinished")
+    typer.echo(f"study of {status['scenario']} in {status['path']}: {state}; {status['points']} points: "
+               f"{status['done']} done, {status['failed']} failed, {status['running']} running, "
+               f"{status['unfinished']} unfinished, {status['not started']} not started")
+    for p in status["by_point"]:
+        if p["status"] == "failed":
+            typer.echo(f"failed: {p['point']}: {p['reason']}")
+        elif p["status"] == "running":
+            typer.echo(f"running: {p['point']}: {p['progress']}")
+
+
+@app.command("study")
+def study_command(
+    study: Optional[Path] = typer.Argument(None, help="The study file (TOML: scenario, [parameters]; "
+                                           "docs/study.md)."),
+    out: Path = typer.Option(Path("runs/study"), "--out", help="Study directory: points/, study.nc, "
+                             "summary.json."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler "
+                                            "(e.g. tcp://host:8786); default: a local cluster."),
+    workers: Optional[int] = typer.Option(None, "--workers", help="Processes of the local cluster, one "
+                                          "thread each; default: the cores."),
+    force: bool = typer.Option(False, "--force", help="Replace a study of another configuration, or rerun "
+                               "this one, every point afresh."),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Show progress."),
+    status: Optional[Path] = typer.Option(None, "--status", help="Summarise the study in this directory "
+                                          "without running anything."),
+) -> None:
+    """Run a scenario over a grid of parameters on Dask, one run directory per point; a rerun computes
+    only what is not finished. Writes study.nc (all points' numbers) and summary.json."""
+    from crease.study.config import Study
+    from crease.study.runner import run_study, study_status
+
+    with reporting(("crease.study.runner",) if not progress else ()):
+        if status is not None:
+            if study is not None:
+                raise ConfigError("--status takes the study directory only (no STUDY file)")
+            print_status(study_status(status))
+            return
+        if study is None:
+            raise ConfigError("STUDY: give a study file (or --status DIR)")
+        spec = Study.read(study)
+        if not progress:
+            summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force)
+        else:
+            display = Display(len(spec.points()))
+            with display.bar:
+                summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force,
+                                    progress=display)
+        report(summary, out)
+        if summary["failed"]:
+            raise typer.Exit(1)
