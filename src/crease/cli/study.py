@@ -14,40 +14,35 @@ app = typer.Typer()
 
 
 class Display:
-    """One rich display: points done / failed / running of the total, and a line per running point
-    with its own progress (its last checkpoint step)."""
+    """One rich display: points done / failed / running of the total, and below it a line per running
+    point with its own progress (its last checkpoint step). Use ``with display.live:``."""
 
     def __init__(self, total: int):
-        from rich.console import Console
+        from rich.console import Console, Group
+        from rich.live import Live
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+        from rich.text import Text
 
-        self.console = Console(stderr=True)
+        console = Console(stderr=True)
         self.bar = Progress(TextColumn("{task.description}"), BarColumn(bar_width=20), MofNCompleteColumn(),
-                            TimeElapsedColumn(), console=self.console, transient=False)
+                            TimeElapsedColumn(), console=console)
         self.total = self.bar.add_task("points", total=total)
-        self.lines: dict[str, int] = {}
+        self.running = Text()
+        self.live = Live(Group(self.bar, self.running), console=console, refresh_per_second=4)
         self.reported: set[str] = set()
 
     def __call__(self, states, running: dict[str, str]) -> None:
         done = sum(st.status == "done" for st in states)
         failed = [st for st in states if st.status == "failed"]
+        going = {name: text for name, text in running.items() if text != "waiting"}
         self.bar.update(self.total, completed=done + len(failed),
-                        description=f"done {done}  failed {len(failed)}  running "
-                                    f"{sum(t != 'waiting' for t in running.values())}")
+                        description=f"done {done}  failed {len(failed)}  running {len(going)}")
         for st in failed:
             if st.point.name not in self.reported:
                 self.reported.add(st.point.name)
-                self.bar.console.print(f"point {st.point.name} failed: {st.reason}", markup=False,
-                                       highlight=False)
-        for name in list(self.lines):
-            if running.get(name, "waiting") == "waiting":
-                self.bar.remove_task(self.lines.pop(name))
-        for name, text in running.items():
-            if text == "waiting":
-                continue
-            if name not in self.lines:
-                self.lines[name] = self.bar.add_task("", total=None)
-            self.bar.update(self.lines[name], description=f"  {name}: {text}"[:100])
+                self.live.console.print(f"point {st.point.name} failed: {st.reason}", markup=False,
+                                        highlight=False)
+        self.running.plain = "\n".join(f"  {name}: {text}"[:100] for name, text in going.items())
 
 
 def report(summary: dict, out: Path) -> None:
@@ -109,7 +104,7 @@ def study_command(
             summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force)
         else:
             display = Display(len(spec.points()))
-            with display.bar:
+            with display.live:
                 summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force,
                                     progress=display)
         report(summary, out)

@@ -135,7 +135,24 @@ def running_text(path: Path) -> str | None:
     if host == socket.gethostname() and not _pid_alive(int(pid)):
         return None
     steps = [int(p.name[4:]) for p in (path / io.CHECKPOINT).glob("step*") if p.name[4:].isdigit()]
-    return f"step {max(steps)}" if steps else "starting"
+    if not steps:
+        return "starting"
+    return f"step {max(steps)}" + _record_text(path / io.CHECKPOINT / f"step{max(steps):06d}" / "record.npz")
+
+
+#: the load of a step's record shown beside its number (the scenarios' own names)
+SHOWN = (("volume_fraction", "V/V0"), ("d", "d/ell"), ("stretch", "lambda"), ("fold_length", "L"))
+
+
+def _record_text(path: Path) -> str:
+    import numpy as np
+
+    try:
+        with np.load(path) as rec:
+            return "".join(f"  {label} {float(rec[key]):.4g}" for key, label in SHOWN
+                           if key in rec.files and rec[key].ndim == 0)
+    except Exception:  # noqa: BLE001 - a step being replaced: its number is enough
+        return ""
 
 
 def _write_dataset(study: Study, root: Path, states: list[PointState], cache: dict[str, dict]) -> None:
