@@ -92,6 +92,7 @@ nav:
       - Cusp exponents: theory-cusp-exponents.md
   - Image analysis: experiment.md
   - Run directory: run-directory.md
+  - Studies on Dask: study.md
   - Results:
       - The paper, reproduced: results.md
       - The crease: crease.md
@@ -116,3 +117,4 @@ nav:
       - crease.analysis.furrow: api/analysis-furrow.md
       - crease.analysis.block: api/analysis-block.md
       - crease.reproduce: api/reproduce.md
+      - crease.study: api/study.md

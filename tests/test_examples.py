@@ -25,3 +25,18 @@ def test_example_runs(script, expect, tmp_path):
     proc = subprocess.run(args, capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert expect in proc.stdout
+
+
+@pytest.mark.parametrize("name, scenario, points", [("study_furrow.toml", "furrow", 4),
+                                                    ("parameter_map.toml", "cycle", 9),
+                                                    ("furrow_map_axisym.toml", "furrow", 9)])
+def test_study_files_are_valid_at_every_point(name, scenario, points):
+    """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
+    from crease.study.config import Study
+
+    study = Study.read(EXAMPLES / name)
+    assert study.scenario == scenario and len(study.points()) == points
+    cfgs = [study.point_config(p) for p in study.points()]
+    if name == "parameter_map.toml":  # R/ell from 0.4 to 6, the gap fixed
+        ratios = sorted(c.radius / c.gap for c in cfgs)
+        assert ratios[0] == pytest.approx(0.4) and ratios[-1] == pytest.approx(6.0) and len(set(ratios)) >= 8

@@ -75,16 +75,3 @@ def test_status_of_a_directory_without_a_study(tmp_path):
     res = runner.invoke(crease.cli.app, ["study", "--status", str(tmp_path)])
     assert res.exit_code == 2 and "holds no study" in res.output
 
-
-@pytest.mark.parametrize("name, scenario, points", [("study_furrow.toml", "furrow", 4),
-                                                    ("parameter_map.toml", "cycle", 9),
-                                                    ("furrow_map_axisym.toml", "furrow", 9)])
-def test_shipped_studies_are_valid_at_every_point(name, scenario, points):
-    from studyutil import ROOT
-
-    study = Study.read(ROOT / "examples" / name)
-    assert study.scenario == scenario and len(study.points()) == points
-    cfgs = [study.point_config(p) for p in study.points()]
-    if name == "parameter_map.toml":  # R/ell from 0.4 to 6, the gap fixed
-        ratios = sorted(c.radius / c.gap for c in cfgs)
-        assert ratios[0] == pytest.approx(0.4) and ratios[-1] == pytest.approx(6.0) and len(set(ratios)) >= 8

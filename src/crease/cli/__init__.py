@@ -38,6 +38,7 @@ SCENARIOS = {
     "fold": ("crease.scenarios.block.config:CreaseConfig", "crease.cli.fold"),
     "cycle": ("crease.scenarios.cycle.config:CycleConfig", "crease.cli.cycle"),
     "reproduce": ("crease.reproduce.config:ReproduceConfig", "crease.cli.reproduce"),
+    "study": ("crease.study.config:Study", "crease.cli.study"),
 }
 
 

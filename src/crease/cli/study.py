@@ -70,6 +70,22 @@ def print_status(status: dict) -> None:
             typer.echo(f"running: {p['point']}: {p['progress']}")
 
 
+def run(spec, *, out, force: bool, threads: int, progress: bool, scheduler: str | None = None,
+        workers: int | None = None) -> None:
+    """Run a study (``crease run DIR/config.toml`` too; the points' threads are the study's own)."""
+    from crease.study.runner import run_study
+
+    if not progress:
+        summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force)
+    else:
+        display = Display(len(spec.points()))
+        with display.live:
+            summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force, progress=display)
+    report(summary, out)
+    if summary["failed"]:
+        raise typer.Exit(1)
+
+
 @app.command("study")
 def study_command(
     study: Optional[Path] = typer.Argument(None, help="The study file (TOML: scenario, [parameters]; "
@@ -89,7 +105,7 @@ def study_command(
     """Run a scenario over a grid of parameters on Dask, one run directory per point; a rerun computes
     only what is not finished. Writes study.nc (all points' numbers) and summary.json."""
     from crease.study.config import Study
-    from crease.study.runner import run_study, study_status
+    from crease.study.runner import study_status
 
     with reporting(("crease.study.runner",) if not progress else ()):
         if status is not None:
@@ -99,14 +115,5 @@ def study_command(
             return
         if study is None:
             raise ConfigError("STUDY: give a study file (or --status DIR)")
-        spec = Study.read(study)
-        if not progress:
-            summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force)
-        else:
-            display = Display(len(spec.points()))
-            with display.live:
-                summary = run_study(spec, out, scheduler=scheduler, workers=workers, force=force,
-                                    progress=display)
-        report(summary, out)
-        if summary["failed"]:
-            raise typer.Exit(1)
+        run(Study.read(study), out=out, force=force, threads=1, progress=progress, scheduler=scheduler,
+            workers=workers)

@@ -174,10 +174,11 @@ def _cluster(scheduler: str | None, workers: int):
             return Client(scheduler, timeout="20s"), None
         except (OSError, TimeoutError) as exc:
             raise ConfigError(f"--scheduler: cannot connect to '{scheduler}' ({exc})") from None
-    # the scheduler's and nannies' INFO lines would run through the progress display
-    logging.getLogger("distributed").setLevel(logging.WARNING)
+    # the scheduler's and workers' lines would run through the progress display; what matters of them
+    # (a point that failed, a worker lost) is in the points' records
+    logging.getLogger("distributed").setLevel(logging.ERROR)
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=logging.WARNING)
+                           silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
