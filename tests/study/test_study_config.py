@@ -33,6 +33,13 @@ def test_lists_are_crossed_scalars_fixed_points_listed():
     assert Study.from_dict(study.to_dict()) == study
 
 
+def test_a_long_name_is_cut_and_stays_unique():
+    rows = [{"radius": 2.1, "gap": 2.4, "modulus": 1000.0 + i, "surface-tension": 0.0192, "wall-tension": 0.2,
+             "half-width": 15.0, "center-height": 0.5, "tip-size": 0.001} for i in range(2)]
+    names = [p.name for p in Study.from_dict({"scenario": "furrow", "points": rows}).points()]
+    assert len(set(names)) == 2 and all(len(n) <= 120 for n in names)
+
+
 def test_a_tuple_parameter_is_one_value_a_list_of_them_an_axis():
     one = Study.from_dict({"scenario": "fold", "parameters": {"stretch-range": [0.626, 0.646, 6]}})
     two = Study.from_dict({"scenario": "fold", "parameters": {"stretch-range": [[0.626, 0.646, 6],

@@ -3,11 +3,12 @@ and a point lost is the only one run again."""
 
 import json
 import shutil
+import subprocess
 import time
 
 import numpy as np
 import pytest
-from studyutil import EXAMPLE, dataset, study
+from studyutil import CREASE, ENV, EXAMPLE, dataset, study
 
 
 @pytest.fixture(scope="module")
@@ -58,6 +59,11 @@ def test_rerun_recomputes_nothing(finished):
     assert _mtimes(out) == before  # nothing rewritten
     print(f"study of 4 points: {wall:.1f} s; rerun: {rerun:.2f} s")
     assert rerun < wall
+    # the study's config.toml repeats it, as any run's does
+    again = subprocess.run(CREASE + ["run", str(out / "config.toml"), "--no-progress"], capture_output=True,
+                           text=True, env=ENV, timeout=120)
+    assert again.returncode == 0 and "holds this finished study" in again.stdout, again.stderr
+    assert _mtimes(out) == before
 
 
 def test_a_lost_point_is_the_only_one_run_again(finished, tmp_path):

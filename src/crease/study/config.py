@@ -212,5 +212,14 @@ def _is_axis(tp, value: Any) -> bool:
     return True
 
 
+#: the longest name of a point's directory; a longer one is cut and ends in a hash of the whole
+NAME_MAX = 120
+
+
 def _point_text(values: dict[str, Any]) -> str:
-    return ",".join(f"{option_name(k)[2:]}={_value_text(v)}" for k, v in values.items())
+    name = ",".join(f"{option_name(k)[2:]}={_value_text(v)}" for k, v in values.items())
+    if len(name) <= NAME_MAX:
+        return name
+    import hashlib
+
+    return f"{name[:NAME_MAX - 17]},sha1={hashlib.sha1(name.encode()).hexdigest()[:10]}"

@@ -171,7 +171,7 @@ def _cluster(scheduler: str | None, workers: int):
 
     if scheduler is not None:
         try:
-            return Client(scheduler, timeout="20s"), None
+            return Client(scheduler, timeout="10s"), None
         except (OSError, TimeoutError) as exc:
             raise ConfigError(f"--scheduler: cannot connect to '{scheduler}' ({exc})") from None
     # the scheduler's and workers' lines would run through the progress display; what matters of them
@@ -213,6 +213,8 @@ def run_study(study: Study, out: Path | str, *, scheduler: str | None = None, wo
         todo = [st for st in states if st.status == "pending"]
         if job.status == "done" and not any(st.status != "done" for st in states):
             log.info("%s holds this finished study (--force reruns it)", root)
+            if progress is not None:
+                progress(states, {})
             return job.finished_summary() | {"found_finished": True}
         job.run.summary.unlink(missing_ok=True)  # a study with failed points was finished: it is not now
         io.write_toml_atomic(job.run.config, job.config)
