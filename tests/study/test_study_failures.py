@@ -43,3 +43,5 @@ def test_failed_points_are_recorded_and_the_others_finish(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["done"] == 2 and summary["reused"] == 1 and [f["point"] for f in summary["failures"]] == [
         "radius=200.0"]
+    # what is left failing breaks a rule: it would fail again, so the study is finished
+    assert "holds this finished study" in study(spec, "--out", out, "--workers", "1").stdout

@@ -211,12 +211,13 @@ def run_study(study: Study, out: Path | str, *, scheduler: str | None = None, wo
             (root / DATASET).unlink(missing_ok=True)
         states = point_states(study, root)
         todo = [st for st in states if st.status == "pending"]
-        if job.status == "done" and not any(st.status != "done" for st in states):
+        # finished, and nothing to run again (a point failing a rule between parameters fails again)
+        if job.status == "done" and not todo:
             log.info("%s holds this finished study (--force reruns it)", root)
             if progress is not None:
                 progress(states, {})
             return job.finished_summary() | {"found_finished": True}
-        job.run.summary.unlink(missing_ok=True)  # a study with failed points was finished: it is not now
+        job.run.summary.unlink(missing_ok=True)  # a study whose points failed on their run goes on
         io.write_toml_atomic(job.run.config, job.config)
         cache: dict[str, dict] = {}
         _write_dataset(study, root, states, cache)
@@ -235,10 +236,14 @@ def run_study(study: Study, out: Path | str, *, scheduler: str | None = None, wo
 def _submit(study, todo, states, root, cache, scheduler, workers, progress) -> dict[str, Any]:
     from distributed import wait
 
+    import uuid
+
     client, cluster = _cluster(scheduler, workers)
     try:
+        # a key of its own per submission: another study on the same scheduler may have the same names
+        run = uuid.uuid4().hex[:8]
         futures = {client.submit(run_point, study.scenario, st.config, str(st.path), study.threads,
-                                 key=f"crease-point-{st.point.name}", pure=False): st for st in todo}
+                                 key=f"crease-point-{st.point.name}-{run}", pure=False): st for st in todo}
         info = {"scheduler": scheduler or "local", "workers": len(client.scheduler_info().get("workers", {}))}
         pending = set(futures)
         written = time.monotonic()
