@@ -192,14 +192,21 @@ class Study:
                              values={**self.fixed, **varying}))
         return out
 
+    def _base(self) -> dict[str, Any]:
+        if self.scenario != "furrow":
+            return {}
+        from crease.scenarios.furrow.config import PRESETS
+
+        return dict(PRESETS[self.preset], preset=self.preset)
+
+    def default(self, name: str) -> Any:
+        """The value of a parameter that a point does not give: the preset's, or the declared default."""
+        base = self._base()
+        return base[name] if name in base else specs(config_class(self.scenario))[name][2]
+
     def point_config(self, point: Point):
         """The scenario's config of a point, validated (a ``ConfigError`` if it breaks a rule)."""
-        base: dict[str, Any] = {}
-        if self.scenario == "furrow":
-            from crease.scenarios.furrow.config import PRESETS
-
-            base = dict(PRESETS[self.preset], preset=self.preset)
-        return config_class(self.scenario).from_dict({**base, **point.values})
+        return config_class(self.scenario).from_dict({**self._base(), **point.values})
 
 
 def _is_axis(tp, value: Any) -> bool:

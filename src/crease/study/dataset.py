@@ -4,8 +4,8 @@ One dimension per axis of the study (a parameter's values, with its unit and mea
 ``[[points]]`` list, its values as coordinates along it). Each number of the points' summaries is a
 variable named by its path (``final.d_over_ell`` -> ``final_d_over_ell``), NaN where it is not
 determined or the point is not done; its ``ancillary_variables`` names the variable with the reason
-(the summary's ``reason`` beside it, e.g. ``fits_curvature_reason``) where there is one. Strings (``stop_reason``, the reasons) are
-string variables, "" where absent; flags are 0/1. ``status`` says done, failed or pending, ``failure``
+(the summary's ``reason`` beside it, e.g. ``fits_curvature_reason``) where there is one. Strings
+(``stop_reason``, the reasons) are string variables, "" where absent; flags are 0/1. ``status`` says done, failed or pending, ``failure``
 the failed point's one-line reason. Run history (timing, versions, the step a run resumed from) is
 left out: the same study gives the same dataset however often it was interrupted.
 """
@@ -49,7 +49,9 @@ def _kind(values: list) -> str:
         return "integer"
     if given and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in given):
         return "number"
-    return "text" if given and all(isinstance(v, str) for v in given) else ("number" if not given else "mixed")
+    if not given:
+        return "number"
+    return "text" if all(isinstance(v, str) for v in given) else "mixed"
 
 
 def _coords(study: Study) -> dict[str, Any]:
@@ -57,10 +59,10 @@ def _coords(study: Study) -> dict[str, Any]:
     coords: dict[str, Any] = {}
     for name, values in study.axes.items():
         if name == POINT_AXIS:
-            coords[POINT_AXIS] = (POINT_AXIS, np.arange(len(values)), {"long_name": "index of the point in "
-                                                                       "the study file's [[points]]", "units": "1"})
+            coords[POINT_AXIS] = (POINT_AXIS, np.arange(len(values)),
+                                  {"long_name": "index of the point in the study file's [[points]]", "units": "1"})
             for key in dict.fromkeys(k for row in values for k in row):
-                col = [row.get(key) for row in values]
+                col = [row.get(key, study.default(key)) for row in values]
                 coords[key] = (POINT_AXIS, _array(col), _param_attrs(declared[key][0]))
             continue
         coords[name] = (name, _array(values), _param_attrs(declared[name][0]))
@@ -127,7 +129,8 @@ def study_dataset(study: Study, states: list, summaries: dict[str, dict]) -> xr.
                          flag_meanings="not_determined false true")
         else:
             values = grid(["" if v is None else str(v) for v in col], object)
-        data[path.replace(".", "_")] = (dims, values, attrs)
+        name = path.replace(".", "_")
+        data["summary_" + name if name in data else name] = (dims, values, attrs)
     ds = xr.Dataset(data, coords=_coords(study))
     ds.attrs.update({"Conventions": io.CF_CONVENTIONS, "title": f"crease study of {study.scenario}",
                      "kind": "study", "scenario": study.scenario, "source": f"crease {crease.__version__}",
