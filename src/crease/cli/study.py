@@ -88,8 +88,8 @@ def run(spec, *, out, force: bool, threads: int, progress: bool, scheduler: str 
 
 @app.command("study")
 def study_command(
-    study: Optional[Path] = typer.Argument(None, help="The study file (TOML: scenario, [parameters]; "
-                                           "docs/study.md)."),
+    study: Optional[Path] = typer.Argument(None, metavar="STUDY", help="The study file (TOML: the scenario "
+                                           "and its parameters; docs/study.md)."),
     out: Path = typer.Option(Path("runs/study"), "--out", help="Study directory: points/, study.nc, "
                              "summary.json."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler "
