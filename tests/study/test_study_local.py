@@ -76,3 +76,16 @@ def test_a_lost_point_is_the_only_one_run_again(finished, tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["done"] == 4 and summary["reused"] == 3
     assert {p: p.read_text() for p in kept} == kept
+
+
+def test_another_study_in_the_directory_is_refused(finished, tmp_path):
+    out = finished[0]
+    before = _mtimes(out)
+    other = tmp_path / "other.toml"
+    other.write_text(EXAMPLE.read_text().replace("final-volume = 0.8", "final-volume = 0.7"))
+    proc = study(other, "--out", out)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [f"error: --out: '{out}' holds another study (differs in "
+                                                "parameters); use --force to replace it (its points too), "
+                                                "or another --out"]
+    assert _mtimes(out) == before
