@@ -82,3 +82,15 @@ def test_status_of_a_directory_without_a_study(tmp_path):
     res = runner.invoke(crease.cli.app, ["study", "--status", str(tmp_path)])
     assert res.exit_code == 2 and "holds no study" in res.output
 
+
+
+@pytest.mark.parametrize("scenario, values, message", [
+    ("fold", {"stretch": 0.63, "fold_length": 0.01}, "give only one of --stretch, --fold-length"),
+    ("cycle", {"geometry": "axisym"}, "--geometry must be plane"),
+])
+def test_a_point_refused_on_its_worker_is_a_failed_record(tmp_path, scenario, values, message):
+    from crease.study.runner import run_point
+
+    rec = run_point(scenario, values, str(tmp_path / "point"), 1)
+    assert rec["status"] == "failed" and rec["reason"].startswith(message) and "\n" not in rec["reason"]
+    assert not (tmp_path / "point").exists()
