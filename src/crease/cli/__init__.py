@@ -39,6 +39,7 @@ SCENARIOS = {
     "cycle": ("crease.scenarios.cycle.config:CycleConfig", "crease.cli.cycle"),
     "stability": ("crease.scenarios.stability.config:StabilityConfig", "crease.cli.stability"),
     "reproduce": ("crease.reproduce.config:ReproduceConfig", "crease.cli.reproduce"),
+    "study": ("crease.study.config:Study", "crease.cli.study"),
 }
 
 
@@ -86,6 +87,7 @@ _SUBAPPS = [
     ("crease.cli.cycle", "app", None),
     ("crease.cli.stability", "app", None),
     ("crease.cli.reproduce", "app", None),
+    ("crease.cli.study", "app", None),
     ("crease.theory.cli", "app", "theory"),
     ("crease.experiment.cli", "analyze_app", "analyze"),
     ("crease.experiment.cli", "synth_app", "synth"),
