@@ -74,6 +74,10 @@ def records_to_dataset(records: list[CycleRecord], cfg: CycleConfig) -> xr.Datas
 
 
 #: a resumed crease must be rebuilt on the mesh it was solved on: the same DOF count, or the run restarts
+#: V/V0 at which the inclusion counts as drained: a furrow still stable there ends the run
+#: (``no_crease_before_drained``); below it the liquid is a thin film whose collapse the model does not follow
+DRAINED = 0.1
+
 PHASES = ("furrow", "seed", "jump", "deflate", "inflate", "return", "done")
 
 
@@ -191,7 +195,7 @@ class CycleRun:
         from crease.scenarios.furrow.branch import FurrowBranch
 
         cfg, furrow = self.cfg, self.furrow
-        branch = FurrowBranch(furrow, final_volume=0.05, max_curvature=1e4, initial_step=min(0.02, cfg.max_step),
+        branch = FurrowBranch(furrow, final_volume=DRAINED, max_curvature=1e4, initial_step=min(0.02, cfg.max_step),
                               max_step=cfg.max_step, min_step=1e-6, max_steps=500, control="tip",
                               stop_at_volume_minimum=True)
         states = [furrow.state.vec.FV().NumPy().copy()]
@@ -218,7 +222,7 @@ class CycleRun:
         if k_b is None:
             reason = "no_crease_before_drained" if end.reason == "target_reached" else end.reason
             self.stop = {"reason": reason, "message": (
-                "the inclusion drained (V/V0 = 0.05) before the furrow ended: no crease forms"
+                f"the inclusion drained (V/V0 = {DRAINED:g}) before the furrow ended: no crease forms"
                 if reason == "no_crease_before_drained" else f"the furrow branch ended by {end.reason}: {end.message}")}
             self.phase = "done"
         else:
