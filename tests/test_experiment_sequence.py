@@ -60,6 +60,29 @@ def test_run_directory_format(analysed, synthetic):
     assert "numpy" in summary["versions"]
 
 
+def check_cf(path, kind: str, suffix: str) -> None:
+    """The CF attributes of an experiment's ``branch.nc`` (those of the simulations' files)."""
+    ds = read_dataset(path)
+    assert ds.attrs["Conventions"].startswith("CF-") and ds.attrs["kind"] == kind
+    assert ds.attrs["source"].startswith("crease ") and ds.attrs["images"]
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert ds[name].attrs.get("units"), name
+        assert ds[name].attrs.get("long_name"), name
+    assert ds["rejected"].dtype.kind == "i" and list(ds["rejected"].attrs["flag_values"]) == [0, 1]
+    assert ds["frame"].dtype.kind == "i"
+    assert all(isinstance(v, str) for v in ds["file"].values) and ds["file"].values[-1].endswith(suffix)
+    for param, units in (("ell", "m"), ("scale", "m/px")):
+        assert ds.attrs[f"{param}_units"] == units and ds.attrs[param] > 0
+
+
+def test_branch_follows_the_cf_conventions(analysed):
+    check_cf(analysed.run.branch, "shadowgraph", ".png")
+    ds = read_dataset(analysed.run.branch)
+    assert ds.attrs["scale"] == pytest.approx(SCALE)
+    # the reasons are text, empty where the value is determined
+    assert ds["kappa_reason"].values[0] == "flat frame: no tip" and ds["kappa_reason"].values[-1] == ""
+
+
 def test_d_and_kappa_per_frame(analysed, synthetic):
     _, truth = synthetic
     ds = analysed.branch
@@ -159,6 +182,12 @@ def test_cli_particles(tmp_path):
                             "10", "--out", str(tmp_path / "run"), "--no-figures", "--no-progress"])
     assert r.exit_code == 0, r.output
     ds = read_dataset(tmp_path / "run" / "branch.nc")
+    check_cf(tmp_path / "run" / "branch.nc", "particles", "particles.tif")
+    for other in ("tracks.nc", "displacement.nc"):
+        extra = read_dataset(tmp_path / "run" / other)
+        assert extra.attrs["Conventions"].startswith("CF-")
+        for name in list(extra.data_vars) + list(extra.coords):
+            assert extra[name].attrs.get("units") and extra[name].attrs.get("long_name"), (other, name)
     truth = json.loads((tmp_path / "syn" / "truth.json").read_text())
     L = ds["fold_length"].values
     for i in (-2, -1):

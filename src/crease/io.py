@@ -137,21 +137,30 @@ CF_CONVENTIONS = "CF-1.10"
 
 
 def branch_dataset(kind: str, steps, variables: dict[str, tuple], *, flags: dict[str, tuple] | None = None,
-                   parameters: dict[str, tuple] | None = None, attrs: dict[str, Any] | None = None,
+                   texts: dict[str, tuple] | None = None, parameters: dict[str, tuple] | None = None,
+                   attrs: dict[str, Any] | None = None,
                    step_name: str = "step number along the branch") -> xr.Dataset:
     """The ``branch.nc`` dataset of any scenario, with CF attributes.
 
     ``variables``: ``{name: (values, units, long_name)}`` (values of dims ``("step",)``, or a tuple
-    ``(dims, values)`` for profiles along another dimension); ``flags``: ``{name: (values, meaning)}``
-    0/1 flags, stored as int8 with ``flag_values``/``flag_meanings``; ``parameters``: ``{name: (value,
-    units, long_name)}`` global parameters, written as attributes ``name`` and ``name_units`` (and
-    described in ``parameters_description``); ``attrs``: other global attributes (strings)."""
+    ``(dims, values)`` for profiles along another dimension; integer values stay integers, others are
+    float); ``flags``: ``{name: (values, meaning)}`` 0/1 flags, stored as int8 with
+    ``flag_values``/``flag_meanings``; ``texts``: ``{name: (values, long_name)}`` one string per step
+    (variable-length strings, ``units = "1"``); ``parameters``: ``{name: (value, units, long_name)}``
+    global parameters, written as attributes ``name`` and ``name_units`` (and described in
+    ``parameters_description``); ``attrs``: other global attributes."""
     import crease
 
     data: dict[str, Any] = {}
     for name, (values, units, long_name) in variables.items():
         dims, vals = values if isinstance(values, tuple) else (("step",), values)
-        data[name] = (dims, np.asarray(vals, dtype=float), {"units": units, "long_name": long_name})
+        arr = np.asarray(vals)
+        data[name] = (dims, arr if arr.dtype.kind in "iu" else arr.astype(float),
+                      {"units": units, "long_name": long_name})
+    for name, (values, long_name) in (texts or {}).items():
+        # str objects: h5netcdf writes them as variable-length strings (CF-1.8 and later)
+        data[name] = (("step",), np.array([str(v) for v in values], dtype=object),
+                      {"units": "1", "long_name": long_name})
     for name, (values, meaning) in (flags or {}).items():
         data[name] = (("step",), np.asarray(np.nan_to_num(np.asarray(values, dtype=float)) != 0, dtype=np.int8),
                       {"units": "1", "long_name": meaning, "flag_values": np.array([0, 1], dtype=np.int8),

@@ -97,3 +97,28 @@ def test_unresolved_tips_are_drawn_not_fitted():
     assert len(profiles.axes[0].lines) == 16  # 8 profiles, mirrored
     assert any("not determined" in t for t in legend_texts(profiles))
 
+
+
+def test_the_overlay_of_runs_is_lettered_and_honest(tmp_path):
+    """Experiment and simulation overlaid: lettered, labelled panels, the legend under them, Phi only
+    for a determined opening a, and the profile axes those of the rescaled data."""
+    from crease.experiment.sequence import build_overlay_figure
+    from crease.io import write_dataset_atomic
+
+    ds = make_branch(np.random.default_rng(42), crease=False).isel(step=slice(0, 40))
+    runs = []
+    for name, a in (("measured", 1.2), ("undetermined", np.nan)):
+        (tmp_path / name).mkdir()
+        write_dataset_atomic(tmp_path / name / "branch.nc", ds.assign(a=("step", np.full(ds.sizes["step"], a))))
+        runs.append(tmp_path / name)
+    fig = build_overlay_figure(runs)
+    check_layout(fig)
+    texts = legend_texts(fig)
+    assert "Phi, a = 1.2" in texts and not [t for t in texts if "not determined" in t]
+    profiles = fig.axes[1]
+    xi = np.concatenate([np.abs(ln.get_xdata()) for ln in profiles.lines if ln.get_gid() != "phi"])
+    assert xi.max() <= profiles.get_xlim()[1] <= 1.15 * xi.max()
+    fig = build_overlay_figure(runs[1:])
+    check_layout(fig)
+    assert "(b) Phi: not determined (no run determines a)" in legend_texts(fig)
+    assert not [ln for ln in fig.axes[1].lines if ln.get_gid() == "phi"]

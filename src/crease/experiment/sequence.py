@@ -35,7 +35,7 @@ from crease.experiment import images
 from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
 from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge, \
     is_flat
-from crease.io import RunDirectory, read_dataset, versions, write_dataset_atomic
+from crease.io import CF_CONVENTIONS, RunDirectory, read_dataset, versions, write_dataset_atomic
 from crease.job import Job
 
 log = logging.getLogger(__name__)
@@ -223,48 +223,48 @@ def shadowgraph_branch(results: list[FrameResult], *, files: list[str], scale: f
     def col(name):
         return np.array([getattr(r, name) if r.ok else np.nan for r in results], dtype=float)
 
-    px = {"units": "px"}
-    ds = xr.Dataset(
-        {
-            "d": ("step", col("d"), {"units": "m", "long_name": "deflection of the tip below the "
-                                     "reference level (positive inward)"}),
-            "kappa": ("step", col("kappa"), {"units": "1/m", "long_name": "tip curvature (model-free: "
-                                             "local fit at the tip, blur-corrected; NaN: not "
-                                             "determined, see kappa_reason)"}),
-            "kappa_err": ("step", col("kappa_err"), {"units": "1/m", "long_name": "standard error"}),
-            "kappa_reason": ("step", np.array([r.kappa_reason for r in results], dtype=object)),
-            "kappa_cusp": ("step", col("kappa_cusp"), {"units": "1/m", "long_name": "tip curvature of "
-                                                       "the similarity (cusp-curve, paper eq. 3) "
-                                                       "shape fit"}),
-            "kappa_cusp_err": ("step", col("kappa_cusp_err"), {"units": "1/m",
-                                                               "long_name": "standard error"}),
-            "kappa_cusp_reason": ("step", np.array([r.kappa_cusp_reason for r in results],
-                                                   dtype=object)),
-            "a": ("step", col("a"), {"units": "1", "long_name": "cusp opening a of the shape fit "
-                                     "(lengths in ell; NaN: not determined, see a_reason)"}),
-            "a_reason": ("step", np.array([r.a_reason for r in results], dtype=object)),
-            "fold_length": ("step", np.full(n, np.nan), {"units": "m", "long_name": "fold length "
-                                                         "(not seen in a shadowgraph: NaN)"}),
-            "surface_x": (("step", "node"), sx, {"units": "m", "long_name": "distance from the axis"}),
-            "surface_y": (("step", "node"), sy, {"units": "m", "long_name": "height above the "
-                                                 "reference level"}),
-            "frame": ("step", np.array([r.index for r in results], dtype=np.int64), {"units": "1"}),
-            "file": ("step", np.array(files, dtype=object)),
-            "rejected": ("step", np.array([0 if r.ok else 1 for r in results], dtype=np.int8),
-                         {"units": "1"}),
-            "reason": ("step", np.array([r.reason for r in results], dtype=object)),
-            "tip_col": ("step", col("tip_col"), px),
-            "tip_row": ("step", col("tip_row"), px),
-            "reference_row": ("step", col("ref_row"), px),
-            "edge_width": ("step", col("edge_width_px"), {"units": "px", "long_name": "sigma of the "
-                                                          "edge blur (optics + pixel + smoothing)"}),
-            "fit_residual": ("step", col("fit_residual_px"), px),
-            "fit_window": ("step", col("window_px"), px),
-        },
-        coords={"step": np.arange(n)},
-        attrs={"kind": "shadowgraph", "ell": ell, "scale": scale, **attrs},
-    )
-    return ds
+    variables = {
+        "d": (col("d"), "m", "deflection of the tip below the reference level (positive inward)"),
+        "kappa": (col("kappa"), "1/m", "tip curvature (model-free: local fit at the tip, blur-corrected; "
+                  "NaN: not determined, see kappa_reason)"),
+        "kappa_err": (col("kappa_err"), "1/m", "standard error of kappa"),
+        "kappa_cusp": (col("kappa_cusp"), "1/m", "tip curvature of the similarity (cusp-curve, paper eq. 3) "
+                       "shape fit (NaN: not determined, see kappa_cusp_reason)"),
+        "kappa_cusp_err": (col("kappa_cusp_err"), "1/m", "standard error of kappa_cusp"),
+        "a": (col("a"), "1", "cusp opening a of the shape fit (lengths in ell; NaN: not determined, see "
+              "a_reason)"),
+        "fold_length": (np.full(n, np.nan), "m", "fold length (not seen in a shadowgraph: NaN)"),
+        "surface_x": ((("step", "node"), sx), "m", "traced edge: distance from the axis"),
+        "surface_y": ((("step", "node"), sy), "m", "traced edge: height above the reference level"),
+        "frame": (np.array([r.index for r in results], dtype=np.int64), "1", "frame index in the sequence"),
+        "tip_col": (col("tip_col"), "px", "image column of the tip"),
+        "tip_row": (col("tip_row"), "px", "image row of the tip (oriented image, gel below)"),
+        "reference_row": (col("ref_row"), "px", "image row of the reference level at the tip"),
+        "edge_width": (col("edge_width_px"), "px", "sigma of the edge blur (optics + pixel + smoothing)"),
+        "fit_residual": (col("fit_residual_px"), "px", "rms residual of the cusp-shape fit"),
+        "fit_window": (col("window_px"), "px", "window of the cusp-shape fit"),
+    }
+    texts = {
+        "file": (files, "image file of the frame"),
+        "reason": ([r.reason for r in results], "why the frame was rejected (empty: analysed)"),
+        "kappa_reason": ([r.kappa_reason for r in results], "why kappa is not determined (empty: it is)"),
+        "kappa_cusp_reason": ([r.kappa_cusp_reason for r in results],
+                              "why kappa_cusp is not determined (empty: it is)"),
+        "a_reason": ([r.a_reason for r in results], "why a is not determined (empty: it is)"),
+    }
+    flags = {"rejected": ([0 if r.ok else 1 for r in results], "1 for a frame rejected (see reason)")}
+    return _experiment_dataset("shadowgraph", n, variables, flags, texts, scale, ell, attrs)
+
+
+def _experiment_dataset(kind: str, n: int, variables: dict, flags: dict, texts: dict, scale: float, ell: float,
+                        attrs: dict, parameters: dict | None = None) -> xr.Dataset:
+    """``branch.nc`` of an analysed sequence through the common CF writer (:func:`crease.io.branch_dataset`)."""
+    from crease.io import branch_dataset
+
+    params = {"ell": (ell, "m", "length unit of the fits: the inclusion gap (1 mm if ell_assumed)"),
+              "scale": (scale, "m/px", "image scale"), **(parameters or {})}
+    return branch_dataset(kind, np.arange(n), variables, flags=flags, texts=texts, parameters=params,
+                          attrs=attrs, step_name="analysed frame number")
 
 
 def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, down: str = "down",
@@ -386,7 +386,7 @@ def _shadowgraph_run(job, seq, refs, path, down, scale, ell, ell_mm, geometry, r
         first = rejected[0]["reason"] if rejected else "no frames"
         raise ImageError(f"{seq.source}: every frame was rejected (first: {first})")
     ds = shadowgraph_branch(results, files=[str(r.file) for r in refs], scale=scale, ell=ell, attrs={
-        "geometry": geometry, "source": str(Path(path).resolve()), "down": down, "reference": reference_used,
+        "geometry": geometry, "images": str(Path(path).resolve()), "down": down, "reference": reference_used,
         "ell_assumed": int(ell_mm is None)})
     write_dataset_atomic(run.branch, ds)
     fits = _fits(ds)
@@ -499,31 +499,33 @@ def _particles_run(job, seq, path, down, scale, ell, ell_mm, geometry, opts, sha
             if m.folded:
                 dC[i] = (y_surf - m.y_C) * scale
                 dT[i] = (y_surf - m.tip[1]) * scale
-    attrs = {"kind": "particles", "geometry": geometry, "ell": ell, "scale": scale,
-             "source": str(Path(path).resolve()), "down": down, "ell_assumed": int(ell_mm is None),
-             "axis_col": x_axis, "surface_row": -y_surf}
-    data = {
-        "fold_length": ("step", L, {"units": "m", "long_name": "fold length T-C from the particles"}),
-        "fold_tip_depth": ("step", dT, {"units": "m", "long_name": "depth of the fold tip T below "
-                                        "the reference surface"}),
-        "frame": ("step", np.arange(n, dtype=np.int64), {"units": "1"}),
-        "file": ("step", np.array(seq.files, dtype=object)),
-        "rejected": ("step", np.array([1 if i in bad else 0 for i in range(n)], dtype=np.int8)),
-        "reason": ("step", reason),
-        "tracked": ("step", np.array([int(np.count_nonzero(res.tracks["frame"] == i)) for i in range(n)]),
-                    {"units": "1"}),
+    attrs = {"geometry": geometry, "images": str(Path(path).resolve()), "down": down,
+             "ell_assumed": int(ell_mm is None)}
+    parameters = {"axis_col": (x_axis, "px", "image column of the symmetry axis"),
+                  "surface_row": (-y_surf, "px", "image row of the reference surface")}
+    variables = {
+        "fold_length": (L, "m", "fold length T-C from the particles"),
+        "fold_tip_depth": (dT, "m", "depth of the fold tip T below the reference surface"),
+        "frame": (np.arange(n, dtype=np.int64), "1", "frame index in the sequence"),
+        "tracked": (np.array([int(np.count_nonzero(res.tracks["frame"] == i)) for i in range(n)], dtype=np.int64),
+                    "1", "particles located and linked in the frame"),
     }
     if shadow is not None:
         for name in ("d", "kappa", "surface_x", "surface_y"):
             if name in shadow:
-                data[name] = (shadow[name].dims, shadow[name].values, dict(shadow[name].attrs))
-        data["d_particles"] = ("step", dC, {"units": "m", "long_name": "depth of C from the particles"})
+                v = shadow[name]
+                values = v.values if v.dims == ("step",) else (v.dims, v.values)
+                variables[name] = (values, v.attrs["units"], v.attrs["long_name"] + " (from the shadowgraph)")
+        variables["d_particles"] = (dC, "m", "depth of C from the particles")
         attrs["shadowgraph_run"] = str(Path(shadowgraph_run).resolve())
     else:
-        data["d"] = ("step", dC, {"units": "m", "long_name": "depth of C (end of the contact) below the "
-                                  "reference surface, from the particles"})
-        data["kappa"] = ("step", np.full(n, np.nan), {"units": "1/m", "long_name": "not measured"})
-    ds = xr.Dataset(data, coords={"step": np.arange(n)}, attrs=attrs)
+        variables["d"] = (dC, "m", "depth of C (end of the contact) below the reference surface, from the "
+                          "particles")
+        variables["kappa"] = (np.full(n, np.nan), "1/m", "tip curvature (not measured by particles: NaN)")
+    texts = {"file": (seq.files, "image file of the frame"),
+             "reason": (reason, "why the frame was rejected, or why it shows no fold (empty: a fold measured)")}
+    flags = {"rejected": ([1 if i in bad else 0 for i in range(n)], "1 for a frame rejected (see reason)")}
+    ds = _experiment_dataset("particles", n, variables, flags, texts, scale, ell, attrs, parameters)
     write_dataset_atomic(run.branch, ds)
 
     # tracks and displacement field, in metres about (axis, reference surface), y up
@@ -535,11 +537,16 @@ def _particles_run(job, seq, path, down, scale, ell, ell_mm, geometry, opts, sha
     k = np.array([index[p] for p in tr["particle"].to_numpy()])
     xs[k, tr["frame"].to_numpy()] = (tr["x"].to_numpy() - x_axis) * scale
     ys[k, tr["frame"].to_numpy()] = (-tr["y"].to_numpy() - y_surf) * scale
-    tracks = xr.Dataset({"x": (("particle", "step"), xs, {"units": "m"}),
-                         "y": (("particle", "step"), ys, {"units": "m"})},
-                        coords={"particle": ids.astype(np.int64), "step": np.arange(n)},
-                        attrs={"description": "particle positions, x from the axis, y up from the "
-                               "reference surface level", "reference_frame": opts.reference_frame})
+    tracks = xr.Dataset({"x": (("particle", "step"), xs, {"units": "m", "long_name": "particle position "
+                                                           "from the axis"}),
+                         "y": (("particle", "step"), ys, {"units": "m", "long_name": "particle position up "
+                                                           "from the reference surface level"})},
+                        coords={"particle": ("particle", ids.astype(np.int64), {"units": "1", "long_name":
+                                                                                "trajectory number"}),
+                                "step": ("step", np.arange(n), {"units": "1", "long_name": "analysed frame "
+                                                                "number"})},
+                        attrs={"Conventions": CF_CONVENTIONS, "title": "crease particle trajectories",
+                               "reference_frame": opts.reference_frame})
     write_dataset_atomic(run.path / "tracks.nc", tracks)
     step = grid_step_px or max(2.0 * res.spacing_px, 4.0) if math.isfinite(res.spacing_px) else 8.0
     gc = np.arange(0, res.shape[1], step)
@@ -552,11 +559,17 @@ def _particles_run(job, seq, path, down, scale, ell, ell_mm, geometry, opts, sha
         _, P, p = pairs(tr, i, opts.reference_frame)
         u_c, u_r = displacement_grid(P, p, gc, gr)
         ux[i], uy[i] = u_c * scale, -u_r * scale
-    disp = xr.Dataset({"ux": (("step", "Y", "X"), ux, {"units": "m"}),
-                       "uy": (("step", "Y", "X"), uy, {"units": "m", "long_name": "up positive"})},
-                      coords={"X": (gc - x_axis) * scale, "Y": (-gr - y_surf) * scale,
-                              "step": np.arange(n)},
-                      attrs={"description": "Lagrangian displacement on a grid of the reference frame"})
+    disp = xr.Dataset({"ux": (("step", "Y", "X"), ux, {"units": "m", "long_name": "displacement along x"}),
+                       "uy": (("step", "Y", "X"), uy, {"units": "m", "long_name": "displacement along y (up "
+                                                       "positive)"})},
+                      coords={"X": ("X", (gc - x_axis) * scale, {"units": "m", "long_name": "reference position "
+                                                                 "from the axis"}),
+                              "Y": ("Y", (-gr - y_surf) * scale, {"units": "m", "long_name": "reference "
+                                                                  "position up from the reference surface"}),
+                              "step": ("step", np.arange(n), {"units": "1", "long_name": "analysed frame "
+                                                              "number"})},
+                      attrs={"Conventions": CF_CONVENTIONS, "title": "crease displacement field: Lagrangian, "
+                             "on a grid of the reference frame"})
     write_dataset_atomic(run.path / "displacement.nc", disp)
     fits = _fits(ds)
     measured = [m for m in res.folds if m is not None and m.ok]
@@ -592,19 +605,23 @@ def _particles_run(job, seq, path, down, scale, ell, ell_mm, geometry, opts, sha
 
 
 def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[str] | None = None) -> Path:
-    """Experiment and simulation together: ``(kappa ell)^-1`` against ``d/ell`` and the rescaled
-    profiles ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) of every run, from the saved files."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    """Save :func:`build_overlay_figure` as a PNG (atomically) at ``path``."""
+    from crease.plots.style import save
 
+    return save(build_overlay_figure(run_dirs, labels), Path(path))
+
+
+def build_overlay_figure(run_dirs: list[Path | str], labels: list[str] | None = None):
+    """Experiment and simulation together, from the saved files: (a) ``(kappa ell)^-1`` against
+    ``d/ell``, (b) the rescaled profiles ``(x kappa^(3/4), (y - y_tip) kappa^(1/2))`` (ell = 1) of
+    every run with Phi for the first run's determined ``a``, "not determined" if none has one."""
     from crease.analysis import furrow as analysis
-    from crease.io import _atomic_write
+    from crease.plots.style import legend_below, new_figure, not_determined, panel_title
     from crease.theory.similarity import rescale_profile, similarity_function
 
-    fig = Figure(figsize=(9.6, 3.8))
-    FigureCanvasAgg(fig)
+    fig = new_figure((9.6, 4.4))
     ax1, ax2 = fig.subplots(1, 2)
-    a_values = []
+    a_values, xi_data, eta_data = [], [0.0], [0.0]
     for k, rd in enumerate(run_dirs):
         ds = read_dataset(RunDirectory(Path(rd)).branch)
         label = labels[k] if labels else f"{ds.attrs.get('kind', 'run')}: {Path(rd).name}"
@@ -618,21 +635,26 @@ def overlay_figure(run_dirs: list[Path | str], path: Path | str, labels: list[st
             x, y = analysis.similarity_window(x, y, kap[step])
             xi, eta = rescale_profile(x, y, kap[step])
             ax2.plot(xi, eta, ".", ms=1.5, color=line.get_color())
-        if "a" in ds:
-            a_values.append(np.nanmedian(ds["a"].values))
-    xi = np.linspace(0, analysis.XI_MAX, 200)
-    determined = [v for v in a_values if np.isfinite(v)]
-    for a in determined[:1]:
-        ax2.plot(xi, similarity_function(xi, a), "r-", lw=1, label=f"Phi, a = {a:.3g}")
-    if not determined:
-        ax2.text(0.02, 0.98, "Phi: a not determined", transform=ax2.transAxes, va="top", fontsize=7)
-    ax1.set_xlabel("d / ell")
-    ax1.set_ylabel("(kappa ell)^-1")
-    ax1.legend(fontsize=7)
-    ax2.set_xlabel("x kappa^(3/4)")
-    ax2.set_ylabel("(y - y_tip) kappa^(1/2)")
-    ax2.legend(fontsize=7)
-    fig.tight_layout()
-    p = Path(path)
-    _atomic_write(p, lambda tmp: fig.savefig(tmp, format="png", dpi=150))
-    return p
+            seen = np.isfinite(xi) & np.isfinite(eta)
+            xi_data += list(np.abs(xi[seen]))
+            eta_data += list(eta[seen])
+        a_run = ds["a"].values[np.isfinite(ds["a"].values)] if "a" in ds else []
+        if len(a_run):
+            a_values.append(float(np.median(a_run)))
+    # the axes are those of the rescaled data (they can sit at xi << XI_MAX), Phi drawn over them
+    xi_view = 1.1 * max(xi_data) if max(xi_data) > 0 else analysis.XI_MAX
+    for a in a_values[:1]:
+        xi = np.linspace(-xi_view, xi_view, 401)
+        ax2.plot(xi, similarity_function(xi, a), "r-", lw=1, gid="phi", label=f"Phi, a = {a:.3g}")
+    if not a_values:
+        not_determined(ax2, "Phi", "no run determines a")
+    ax2.set_xlim(-xi_view, xi_view)
+    ax2.set_ylim(0.0, 1.1 * max(max(eta_data), 1e-12))
+    ax1.set_xlabel("deflection d / ell")
+    ax1.set_ylabel("tip radius (kappa ell)^-1")
+    panel_title(ax1, "a", "tip radius")
+    ax2.set_xlabel("x kappa^(3/4) (ell = 1)")
+    ax2.set_ylabel("(y - y_tip) kappa^(1/2) (ell = 1)")
+    panel_title(ax2, "b", "rescaled profiles")
+    legend_below(fig)
+    return fig
