@@ -68,8 +68,8 @@ def test_option_tables_come_from_the_code(site):
         for option in cli - {"--help"}:
             assert f"<code>{option}</code>" in html, (command, option)
         for name, (spec, _, _) in specs(cls).items():
-            if option_name(name) not in cli:  # declared, but not an option of the command
-                assert f"<code>{option_name(name)}</code>" not in html, (command, name)
+            if option_name(name, spec) not in cli:  # declared, but not an option of the command
+                assert f"<code>{option_name(name, spec)}</code>" not in html, (command, name)
 
 
 def test_pages_are_user_documentation():

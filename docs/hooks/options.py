@@ -47,7 +47,7 @@ def options_table(ref_module: str, ref_class: str) -> str:
         cls = getattr(importlib.import_module(ref_module), ref_class)
     except (ImportError, AttributeError) as exc:
         raise PluginError(f"options marker: cannot load {ref_module}:{ref_class} ({exc})") from None
-    hidden = {params.option_name(name) for name, (spec, _, _) in params.specs(cls).items() if not spec.cli}
+    hidden = {params.option_name(name, spec) for name, (spec, _, _) in params.specs(cls).items() if not spec.cli}
     rows = [row for row in params.table(cls).splitlines()
             if row.split("|")[1].strip().strip("`") not in hidden]
     return "\n".join(rows)
@@ -69,7 +69,7 @@ def command_table(path: str) -> str:
     if path in crease.cli.SCENARIOS:
         module, _, attr = crease.cli.SCENARIOS[path][0].partition(":")
         cls = getattr(importlib.import_module(module), attr)
-        config_options = {params.option_name(n) for n, (spec, _, _) in params.specs(cls).items() if spec.cli}
+        config_options = {params.option_name(n, spec) for n, (spec, _, _) in params.specs(cls).items() if spec.cli}
     rows = ["| option | meaning | default |", "|---|---|---|"]
     for p in cmd.params:
         if not getattr(p, "opts", None) or p.opts[0] in config_options or p.name == "help":

@@ -15,10 +15,12 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import math
+import numbers
 import typing
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+import numpy as np
 import typer
 
 from crease.errors import ConfigError
@@ -37,6 +39,12 @@ class Spec:
     choices: tuple | None = None
     flag: str | None = None  # for a bool: "--name/--other-name"
     cli: bool = True
+    option: str | None = None  # the command-line name, where it is not the field's: "--axis"
+
+    @staticmethod
+    def _num(v: float) -> str:
+        """``v`` short (``%g``), or in full where that would change it (2^63 - 1)."""
+        return f"{v:g}" if float(f"{v:g}") == v else str(v)
 
     def allowed(self) -> str:
         """The allowed values in words, e.g. 'in (0, 1]', '> 0 mm', 'one of plane, axisym'."""
@@ -46,17 +54,22 @@ class Spec:
         hi = self.lt if self.lt is not None else self.le
         unit = f" {self.unit}" if self.unit else ""
         if lo is not None and hi is not None:
-            return (f"in {'(' if self.gt is not None else '['}{lo:g}, {hi:g}"
+            return (f"in {'(' if self.gt is not None else '['}{self._num(lo)}, {self._num(hi)}"
                     f"{')' if self.lt is not None else ']'}{unit}")
         if lo is not None:
-            return f"{'>' if self.gt is not None else '>='} {lo:g}{unit}"
+            return f"{'>' if self.gt is not None else '>='} {self._num(lo)}{unit}"
         if hi is not None:
-            return f"{'<' if self.lt is not None else '<='} {hi:g}{unit}"
+            return f"{'<' if self.lt is not None else '<='} {self._num(hi)}{unit}"
         return "any value"
 
     def accepts(self, v: float) -> bool:
         return ((self.gt is None or v > self.gt) and (self.ge is None or v >= self.ge)
                 and (self.lt is None or v < self.lt) and (self.le is None or v <= self.le))
+
+    def check(self, name: str, value: Any, tp: Any = float) -> Any:
+        """``value`` if it is a ``tp`` this spec allows, else a one-line ConfigError naming ``name``."""
+        check_value(name, self, tp, value)
+        return value
 
 
 def param(default: Any, help: str, **spec: Any) -> Any:
@@ -64,8 +77,11 @@ def param(default: Any, help: str, **spec: Any) -> Any:
     return field(default=default, metadata={"spec": Spec(help=help, **spec)})
 
 
-def option_name(name: str) -> str:
-    return "--" + name.replace("_", "-")
+def option_name(name: str, spec: Spec | None = None) -> str:
+    """The option of field ``name`` (``spec.option`` if it names one); a name given as an option stays."""
+    if spec is not None and spec.option:
+        return spec.option
+    return name if name.startswith("-") else "--" + name.replace("_", "-")
 
 
 def specs(cls) -> dict[str, tuple[Spec, Any, Any]]:
@@ -85,13 +101,13 @@ def _base(tp) -> tuple[Any, bool]:
 
 
 def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
 
 
 def check_value(name: str, spec: Spec, tp, value: Any) -> None:
     """One declared field; raises a one-line ConfigError naming ``--name``."""
     base, nullable = _base(tp)
-    opt = option_name(name)
+    opt = option_name(name, spec)
     if value is None:
         if nullable:
             return
@@ -124,7 +140,8 @@ def check_value(name: str, spec: Spec, tp, value: Any) -> None:
             raise ConfigError(f"{opt} must be text (got {value!r})")
         return
     if not spec.accepts(value):
-        raise ConfigError(f"{opt} must be {spec.allowed()} (got {value!r})")
+        kind = "an integer " if base is int else ""
+        raise ConfigError(f"{opt} must be {kind}{spec.allowed()} (got {value!r})")
 
 
 class Config:
@@ -168,16 +185,20 @@ def options(cls, *, defaults: dict[str, Any] | None = None) -> list[inspect.Para
         if not spec.cli:
             continue
         base, _ = _base(tp)
-        shown = defaults.get(name, default)
-        unit = f" ({spec.unit})" if spec.unit else ""
-        rng = "" if spec.allowed() == "any value" or base is bool else f"; {spec.allowed()}"
-        dflt = "" if shown is None or base is bool else f"; default {shown}"
-        help_text = f"{spec.help}{unit}{rng}{dflt}."
-        decls = [spec.flag] if (base is bool and spec.flag) else [option_name(name)]
+        decls = [spec.flag] if (base is bool and spec.flag) else [option_name(name, spec)]
         annotation = typing.Optional[base]
         out.append(inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, annotation=annotation,
-                                     default=typer.Option(None, *decls, help=help_text, show_default=False)))
+                                     default=typer.Option(None, *decls, show_default=False,
+                                                          help=help_text(spec, base, defaults.get(name, default)))))
     return out
+
+
+def help_text(spec: Spec, base: Any, shown: Any) -> str:
+    """An option's help: meaning, unit, allowed values and default, from its spec."""
+    unit = f" ({spec.unit})" if spec.unit else ""
+    rng = "" if spec.allowed() == "any value" or base is bool else f"; {spec.allowed()}"
+    dflt = "" if shown is None or base is bool else f"; default {shown}"
+    return f"{spec.help}{unit}{rng}{dflt}."
 
 
 def command(cls, body: Callable[..., None], extra: list[inspect.Parameter], *, name: str, doc: str):
@@ -201,5 +222,5 @@ def table(cls) -> str:
     """A Markdown table of the declared parameters: option, meaning, unit, allowed values, default."""
     rows = ["| option | meaning | unit | allowed | default |", "|---|---|---|---|---|"]
     for name, (spec, tp, default) in specs(cls).items():
-        rows.append(f"| `{option_name(name)}` | {spec.help} | {spec.unit} | {spec.allowed()} | {default} |")
+        rows.append(f"| `{option_name(name, spec)}` | {spec.help} | {spec.unit} | {spec.allowed()} | {default} |")
     return "\n".join(rows)

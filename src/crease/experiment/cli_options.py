@@ -1,9 +1,10 @@
-"""Option callbacks and the command class of ``crease analyze|synth|theory``: every bad option is one
-line ``error: <message>`` on stderr and exit status 2, before any work.
+"""Options and the command class of ``crease analyze|synth|theory``: every bad option is one line
+``error: <message>`` on stderr and exit status 2, before any work.
 
-The checks are those of :mod:`crease.experiment.checks` (the library's own), run while click parses
-the options; click's own usage errors (a missing option, ``--frames nan``) are shortened to one line
-by :class:`OneLineCommand`.
+A numeric option is declared by a :class:`crease.params.Spec` (the library's own, checked where it is
+used too): :func:`option` makes its typer option, help text and check while click parses from it.
+Click's own usage errors (a missing option, ``--frames nan``) are shortened to one line by
+:class:`OneLineCommand`.
 """
 
 from __future__ import annotations
@@ -11,8 +12,11 @@ from __future__ import annotations
 import typer
 from typer.core import TyperCommand
 
+from typing import Any
+
 from crease.errors import ConfigError
-from crease.experiment.checks import Range, check_output_folder
+from crease.experiment.checks import check_output_folder
+from crease.params import Spec, help_text
 
 
 def _usage_errors() -> tuple[type, ...]:
@@ -65,9 +69,12 @@ def option_check(check):
     return callback
 
 
-def in_range(rng: Range):
-    """Option callback: the value must lie in ``rng``."""
-    return option_check(rng.check)
+def option(default: Any, spec: Spec, *decls: str, tp: Any = float) -> Any:
+    """A typer option declared by ``spec``: its help (meaning, unit, range, default) and its check while
+    click parses (a value of type ``tp`` that ``spec`` allows, each value of a repeated option)."""
+    shown = None if default is ... or default is None else default
+    return typer.Option(default, *decls, help=help_text(spec, tp, shown), show_default=False,
+                        callback=option_check(lambda name, value: spec.check(name, value, tp)))
 
 
 def output_folder():

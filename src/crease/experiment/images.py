@@ -34,11 +34,12 @@ from typing import Iterator
 
 import numpy as np
 
-from crease.errors import ConfigError, ImageError
-from crease.experiment.checks import Range
+from crease.errors import ImageError
+from crease.params import Spec
 
 IMAGE_SUFFIXES = (".tif", ".tiff", ".png")
 DIRECTIONS = ("down", "up", "left", "right")
+DOWN = Spec("image direction into the gel", choices=DIRECTIONS)
 #: Rotations (number of counter-clockwise quarter turns, as np.rot90) that bring "down" to +row.
 _ROT90 = {"down": 0, "up": 2, "left": 1, "right": 3}
 
@@ -47,8 +48,7 @@ def _natural_key(name: str) -> list:
     return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", name)]
 
 
-#: Allowed image scales (micrometre per pixel).
-SCALE_UM = Range(0.0, 1e6, lo_open=True, unit="um/px")
+SCALE_UM = Spec("image scale", unit="um/px", gt=0, le=1e6)
 
 
 def check_scale(scale_um_per_px: float) -> float:
@@ -57,7 +57,7 @@ def check_scale(scale_um_per_px: float) -> float:
     Raises
     ------
     ConfigError
-        If the scale is not a number in ``SCALE_UM`` (``--scale: must be a number in (0, 1e+06]
+        If the scale is not a number in ``SCALE_UM`` (``--scale must be a finite number in (0, 1e+06]
         um/px``).
     """
     SCALE_UM.check("--scale", scale_um_per_px)
@@ -66,10 +66,7 @@ def check_scale(scale_um_per_px: float) -> float:
 
 def check_direction(down: str) -> str:
     """Validate the image direction of "down" (into the gel)."""
-    d = str(down).lower()
-    if d not in DIRECTIONS:
-        raise ConfigError(f"--down: must be one of {', '.join(DIRECTIONS)}, got {down!r}")
-    return d
+    return DOWN.check("--down", str(down).lower(), str)
 
 
 def orient(img: np.ndarray, down: str) -> np.ndarray:

@@ -44,54 +44,39 @@ import numpy as np
 from scipy import optimize
 
 from crease.errors import ConfigError, ImageError
-from crease.experiment.checks import Range
+from crease.params import Config, Spec, param
 
-#: Allowed values of the options (the command line checks the same).
-DIAMETER = Range(3, 101, unit="px (odd)", integer=True)
-SEPARATION = Range(0.0, 1000.0, lo_open=True, unit="px")
-MINMASS = Range(0.0, 1e15)
-SEARCH_RANGE = Range(0.0, 200.0, lo_open=True, unit="px")
-MEMORY = Range(0, 1000, unit="frames", integer=True)
-FRAME_INDEX = Range(0, 10 ** 7, integer=True)
-COLUMN = Range(0.0, 1e6, unit="px")
+#: The reference frame's index (the shadowgraph's ``--reference-frame`` is declared by it too).
+FRAME_INDEX = Spec("undeformed reference frame", ge=0, le=10 ** 7)
 
 
-@dataclass(frozen=True)
-class ParticleOptions:
+@dataclass(frozen=True, kw_only=True)
+class ParticleOptions(Config):
     """Parameters of particle location, linking and the fold measurement (pixel units)."""
 
-    diameter: int = 5
-    minmass: float | None = None
-    separation: float | None = 3.0
-    percentile: float = 64.0
-    search_range: float = 5.0
-    memory: int = 2
-    reference_frame: int = 0
-    axis_col: float | None = None  # column of the symmetry axis; None: from the displacements
-    fit_radius_px: float | None = None  # particles this close to T fit the fold solution
-    strip_px: float | None = None  # half-width of the strip along the axis used for C
-    max_fold_rms_px: float = 1.0
-    wedge_tolerance: float = 0.03  # m < 2 - this at T: an open wedge, no contact
+    diameter: int = param(5, "trackpy feature diameter (odd)", unit="px", ge=3, le=101)
+    minmass: float | None = param(None, "minimum integrated brightness (default: automatic)", ge=0, le=1e15)
+    separation: float | None = param(3.0, "minimum separation of particles", unit="px", gt=0, le=1000)
+    percentile: float = param(64.0, "trackpy's brightness percentile of a feature", ge=0, le=100, cli=False)
+    search_range: float = param(5.0, "largest displacement between frames", unit="px", gt=0, le=200)
+    memory: int = param(2, "frames a particle may vanish and still be linked", unit="frames", ge=0, le=1000)
+    reference_frame: int = field(default=0, metadata={"spec": FRAME_INDEX})
+    axis_col: float | None = param(None, "column of the symmetry axis (default: found)", unit="px", ge=0,
+                                   le=1e6, option="--axis")
+    fit_radius_px: float | None = param(None, "particles this close to T fit the fold solution", unit="px",
+                                        gt=0, le=1000, cli=False)
+    strip_px: float | None = param(None, "half-width of the strip along the axis used for C", unit="px", gt=0,
+                                   le=1000, cli=False)
+    max_fold_rms_px: float = param(1.0, "largest rms residual of the fold solution near T", unit="px", gt=0,
+                                   le=1e3, cli=False)
+    wedge_tolerance: float = param(0.03, "m < 2 - this at T: an open wedge, no contact", ge=0, le=1, cli=False)
 
     def __post_init__(self):
-        DIAMETER.check("--diameter", self.diameter)
+        self.validate()
+
+    def check(self) -> None:
         if int(self.diameter) % 2 == 0:
-            raise ConfigError(f"--diameter: must be an odd number of pixels >= 3, got {self.diameter}")
-        if self.separation is not None:
-            SEPARATION.check("--separation", self.separation)
-        if self.minmass is not None:
-            MINMASS.check("--minmass", self.minmass)
-        SEARCH_RANGE.check("--search-range", self.search_range)
-        MEMORY.check("--memory", self.memory)
-        FRAME_INDEX.check("--reference-frame", self.reference_frame)
-        if self.axis_col is not None:
-            COLUMN.check("--axis", self.axis_col)
-        for name in ("fit_radius_px", "strip_px"):
-            if getattr(self, name) is not None:
-                SEPARATION.check(name, getattr(self, name))
-        Range(0.0, 1e3, lo_open=True, unit="px").check("max_fold_rms_px", self.max_fold_rms_px)
-        Range(0.0, 1.0).check("wedge_tolerance", self.wedge_tolerance)
-        Range(0.0, 100.0).check("percentile", self.percentile)
+            raise ConfigError(f"--diameter must be an odd number of pixels in [3, 101] (got {self.diameter})")
 
 
 # ----------------------------------------------------------------------------------------------------

@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from crease.errors import ConfigError, ImageError, WriteError
-from crease.experiment.checks import Range
+from crease.params import Spec
 from crease.analysis.honest import describe, honest_fits
 from crease.experiment import images
 from crease.experiment.particles import ParticleOptions, displacement_grid, pairs, track_particles
@@ -41,11 +41,16 @@ from crease.job import Job
 log = logging.getLogger(__name__)
 
 DEFAULT_ELL_MM = 1.0
-#: Allowed values of the options (the command line checks the same).
-ELL_MM = Range(0.0, 1e6, lo_open=True, unit="mm")
-WORKERS = Range(1, 64, integer=True)
+#: The options of an analysis that are not those of its options class (the command line's are declared
+#: by them); WORKERS is an integer.
+ELL_MM = Spec("inclusion gap ell, the length unit of the fits (not given: 1 mm, recorded as assumed)",
+              unit="mm", gt=0, le=1e6)
+WORKERS = Spec("processes analysing frames in parallel", ge=1, le=64)
 REFERENCES = ("auto", "far-field", "first")
 GEOMETRIES = ("plane", "axisym")
+REFERENCE = Spec("reference level of d: far-field (each frame's flat edge at the sides), first (the edge "
+                 "of --reference-frame) or auto (first if that frame is flat, else far-field)", choices=REFERENCES)
+GEOMETRY = Spec("geometry of the experiment (recorded)", choices=GEOMETRIES)
 
 
 @dataclass
@@ -64,8 +69,7 @@ class RunResult:
 def _check_common(scale_um: float, down: str, ell_mm: float | None, geometry: str) -> tuple[float, float]:
     scale = images.check_scale(scale_um)
     images.check_direction(down)
-    if geometry not in GEOMETRIES:
-        raise ConfigError(f"--geometry: must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
+    GEOMETRY.check("--geometry", geometry, str)
     ell = DEFAULT_ELL_MM * 1e-3 if ell_mm is None else float(ELL_MM.check("--ell", ell_mm)) * 1e-3
     return scale, ell
 
@@ -309,9 +313,8 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     t0 = time.perf_counter()
     opts = opts or ShadowgraphOptions()
     scale, ell = _check_common(scale_um, down, ell_mm, geometry)
-    if reference not in REFERENCES:
-        raise ConfigError(f"--reference: must be one of {', '.join(REFERENCES)}, got {reference!r}")
-    WORKERS.check("--workers", workers)
+    REFERENCE.check("--reference", reference, str)
+    WORKERS.check("--workers", workers, int)
     seq = images.open_sequence(path)
     images.check_frame_sizes(seq)
     refs = seq.refs if frames is None else seq.refs[frames]

@@ -49,52 +49,44 @@ import numpy as np
 from scipy import ndimage as ndi
 from scipy import optimize, special
 
-from crease.errors import ConfigError, ImageError
-from crease.experiment.checks import Range
+from crease.errors import ImageError
+from crease.params import Config, param
 
 C3 = 2.0 ** 1.5  # x = eps s + s^3 / (C3 A)
 #: A frame whose lowest edge point lies less than this below the far field is flat (no furrow).
 FLAT_DEPTH_PX = 2.0
-#: Allowed values of the options (the command line checks the same).
-SMOOTH = Range(0.0, 20.0, unit="px")
-BLUR = Range(0.0, 20.0, unit="px")
-WINDOW = Range(0.0, 1000.0, lo_open=True, unit="tip radii")
 
 
-@dataclass(frozen=True)
-class ShadowgraphOptions:
+@dataclass(frozen=True, kw_only=True)
+class ShadowgraphOptions(Config):
     """Parameters of the shadowgraph analysis (pixel units unless said otherwise)."""
 
-    smooth_px: float = 1.0
-    window_radii: float = 6.0
-    min_window_px: float = 8.0
-    max_window_fraction: float = 0.5  # of the depth of the tip below the far field
-    far_field_fraction: float = 0.1  # of the frame width, on each side
-    blur_correction: bool = True
-    blur_px: float | None = None  # total edge width sigma; None: measured on the far field
-    fit_tilt: bool = False
-    min_contrast_snr: float = 3.0
-    a0: float = 1.0  # starting value of the opening a (lengths in ell)
-    local_degree: int = 5  # model-free tip fit: x = x0 + sum_{j<=degree} c_j s^j, y = y0 + s^2/2
-    local_window_radii: float = 4.0  # its window: this many tip radii above the tip ...
-    local_depth_fraction: float = 0.3  # ... and at most this fraction of the depth
+    smooth_px: float = param(1.0, "Gaussian smoothing before tracing the edge", unit="px", ge=0, le=20,
+                             option="--smooth")
+    window_radii: float = param(6.0, "window of the cusp-shape fit, in tip radii above the tip",
+                                unit="tip radii", gt=0, le=1000, option="--window")
+    min_window_px: float = param(8.0, "smallest window of the cusp-shape fit", unit="px", gt=0, cli=False)
+    max_window_fraction: float = param(0.5, "largest window, a fraction of the tip's depth below the far "
+                                       "field", gt=0, cli=False)
+    far_field_fraction: float = param(0.1, "far field: this fraction of the frame width on each side", gt=0,
+                                      lt=0.5, cli=False)
+    blur_correction: bool = param(True, "first-order blur correction of kappa", cli=False)
+    blur_px: float | None = param(None, "optical blur sigma (default: measured on the far field)", unit="px",
+                                  ge=0, le=20, option="--blur")
+    fit_tilt: bool = param(False, "also fit a tilt of the furrow axis", flag="--tilt/--no-tilt",
+                           option="--tilt")
+    min_contrast_snr: float = param(3.0, "smallest contrast of the edge, in noise sigmas", gt=0, cli=False)
+    a0: float = param(1.0, "starting value of the opening a (lengths in ell)", gt=0, cli=False)
+    # model-free tip fit: x = x0 + sum_{j<=degree} c_j s^j, y = y0 + s^2/2, in a window this many tip
+    # radii above the tip and at most this fraction of its depth
+    local_degree: int = param(5, "degree of the model-free tip fit", ge=1, le=9, cli=False)
+    local_window_radii: float = param(4.0, "window of the model-free tip fit", unit="tip radii", gt=0,
+                                      cli=False)
+    local_depth_fraction: float = param(0.3, "largest window of the model-free tip fit, a fraction of the "
+                                        "depth", gt=0, le=1, cli=False)
 
     def __post_init__(self):
-        if not (isinstance(self.local_degree, int) and 1 <= self.local_degree <= 9):
-            raise ConfigError(f"local_degree: must be an integer in 1-9, got {self.local_degree!r}")
-        if not (math.isfinite(self.local_depth_fraction) and 0 < self.local_depth_fraction <= 1):
-            raise ConfigError(f"local_depth_fraction: must be in (0, 1], got {self.local_depth_fraction}")
-        for name in ("window_radii", "min_window_px", "max_window_fraction", "far_field_fraction",
-                     "local_window_radii"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise ConfigError(f"shadowgraph option {name}: must be positive, got {v}")
-        SMOOTH.check("--smooth", self.smooth_px)
-        WINDOW.check("--window", self.window_radii)
-        if self.far_field_fraction >= 0.5:
-            raise ConfigError("far_field_fraction: must be below 0.5")
-        if self.blur_px is not None:
-            BLUR.check("--blur", self.blur_px)
+        self.validate()
 
 
 @dataclass

@@ -43,28 +43,32 @@ import numpy as np
 from scipy import ndimage as ndi
 
 from crease.errors import ConfigError
-from crease.experiment.checks import Range, check_output_folder
+from crease.experiment.checks import check_output_folder
+from crease.params import Spec
 
 SQRT2 = math.sqrt(2.0)
 FLATTEN_POWER = 8.0
 
-#: Allowed values of the rendering parameters (the command line checks the same).
-SIZE = Range(32, 8192, unit="px", integer=True)
-FRAMES = Range(1, 10000, integer=True)
-BLUR = Range(0.0, 20.0, unit="px")
-SNR = Range(0.0, 1e6, lo_open=True)
-SPACING = Range(2.0, 1000.0, unit="px")
-SEED = Range(0, 2 ** 63 - 1, integer=True)
+#: The rendering parameters (the command line's options are declared by them); SIZE, FRAMES and SEED
+#: are integers.
+SIZE = Spec("image size (square)", unit="px", ge=32, le=8192)
+FRAMES = Spec("number of frames", ge=1, le=10000)
+BLUR = Spec("Gaussian blur sigma", unit="px", ge=0, le=20)
+SNR = Spec("signal to noise ratio", gt=0, le=1e6)
+SPACING = Spec("mean particle spacing", unit="px", ge=2, le=1000)
+SEED = Spec("random seed", ge=0, le=2 ** 63 - 1)
+FORMAT = Spec("image format", choices=("tiff-stack", "png", "tiff"))
+BITS = Spec("bit depth", choices=(8, 16))
 
 
 def _start_sequence(out, shape, n_frames: int, snr: float, seed: int):
     """Check what every synthetic sequence needs (frame size, count, SNR, seed, a writable output
     folder), then make the folder: ``(out, (rows, cols), rng)``."""
     for v in shape:
-        SIZE.check("--size", v)
-    FRAMES.check("--frames", n_frames)
+        SIZE.check("--size", v, int)
+    FRAMES.check("--frames", n_frames, int)
     SNR.check("--snr", snr)
-    SEED.check("--seed", seed)
+    SEED.check("--seed", seed, int)
     out = check_output_folder(out)
     out.mkdir(exist_ok=True)
     return out, (int(shape[0]), int(shape[1])), np.random.default_rng(seed)
@@ -201,8 +205,7 @@ def expose(frac: np.ndarray, *, blur_px: float = 1.5, snr: float = 20.0, levels=
     ``levels`` are the fractions of full scale of (gel, air); ``snr = |I_air - I_gel| / sigma``
     (``inf`` for no noise; otherwise in :data:`SNR`); ``blur_px`` in :data:`BLUR`.
     """
-    if bit_depth not in (8, 16):
-        raise ConfigError(f"bit_depth: must be 8 or 16, got {bit_depth}")
+    BITS.check("--bits", bit_depth, int)
     BLUR.check("blur_px", blur_px)
     if snr != math.inf:  # inf: no noise
         SNR.check("snr", snr)
@@ -330,16 +333,15 @@ def _write_frames(out: Path, stack_name: str, frames, fmt: str) -> Path:
     """Write a frame sequence as one TIFF stack ``out/stack_name`` or as ``out/frames/frame_NNNNN``."""
     from crease.experiment.images import write_image, write_tiff_stack
 
+    FORMAT.check("--format", fmt, str)
     if fmt == "tiff-stack":
         target = out / stack_name
         write_tiff_stack(target, frames)
-    elif fmt in ("png", "tiff"):
+    else:
         target = out / "frames"
         ext = ".png" if fmt == "png" else ".tif"
         for i, img in enumerate(frames):
             write_image(target / f"frame_{i:05d}{ext}", img)
-    else:
-        raise ConfigError(f"--format: must be tiff-stack, png or tiff, got {fmt!r}")
     return target
 
 def write_shadowgraph_sequence(out: Path | str, shapes: Sequence[FurrowShape | None], *,

@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from crease.experiment.checks import Range
-from crease.experiment.cli_options import OneLineCommand, in_range, output_folder
+from crease.experiment.cli_options import OneLineCommand, option, output_folder
+from crease.params import Spec
 from crease.experiment.cli_options import fail as _fail
 
 app = typer.Typer(help="Theory: cusp exponents (linearised analysis near C) and the similarity function.",
@@ -30,11 +30,13 @@ _FIGURE_STRETCHES = (0.6, 1.0, 1.5, 2.0)
 #: Stretches where the cusp determinant is computed to round-off: outside it the quadrature of I_1,
 #: I_2 fails (below 0.2 and above 5, measured) or takes minutes, and zeros go missing (at 8). The
 #: range is the same in both conventions (one is the inverse of the other).
-STRETCH = Range(0.2, 5.0)
+STRETCH = Spec("stretch lambda near C (see --convention)", ge=0.2, le=5.0)
 #: The search for zeros of D costs about 0.1 s per unit of alpha.
-ALPHA_MAX = Range(0.0, 20.0, lo_open=True)
-OPENING = Range(0.0, 1e3, lo_open=True)
-EPS = Range(0.0, 100.0)
+ALPHA_MAX = Spec("search zeros of D in (0, alpha-max]", gt=0, le=20.0)
+OPENING = Spec("opening parameter a of the cusp y = (a x)^(2/3)", gt=0, le=1e3)
+CONVENTION = Spec("paper: lambda as in the paper's g (stretch 1/lambda along the cusp line); map: lambda is the "
+                  "stretch along the cusp line (x = lambda X)", choices=("paper", "map"))
+EPS = Spec("values of eps for the parametric curves (repeatable)", ge=0, le=100.0)
 
 
 def _write_json_atomic(path: Path, payload: dict) -> None:
@@ -77,24 +79,17 @@ def _pyplot():
 
 @app.command("exponents", cls=OneLineCommand)
 def exponents_command(
-    stretch: float = typer.Option(..., "--stretch", help="Stretch lambda near C (see --convention); "
-                                  "0.2 to 5.", callback=in_range(STRETCH)),
-    alpha_max: float = typer.Option(4.0, "--alpha-max", help="Search zeros of D in (0, alpha-max]; "
-                                    "at most 20.", callback=in_range(ALPHA_MAX)),
+    stretch: float = option(..., STRETCH, "--stretch"),
+    alpha_max: float = option(4.0, ALPHA_MAX, "--alpha-max"),
     out: Path = typer.Option(..., "--out", help="Output directory (summary.json, figures/).",
                              callback=output_folder()),
-    convention: str = typer.Option(
-        "paper", "--convention",
-        help="'paper': lambda as in the paper's g (stretch 1/lambda along the cusp line); "
-             "'map': lambda is the stretch along the cusp line (x = lambda X)."),
+    convention: str = option("paper", CONVENTION, "--convention", tp=str),
 ) -> None:
     """Zeros of the cusp determinant D(alpha, lambda), the exponent selected by pressure regularity,
     and a figure of D(alpha) for a few stretches."""
     from crease.errors import ConfigError
     from crease.theory import exponents as ex
 
-    if convention not in ("paper", "map"):
-        _fail(f"--convention: must be 'paper' or 'map', got {convention!r}")
     lam = ex.paper_stretch(stretch, convention)  # type: ignore[arg-type]
     lam_biot = ex.biot_stretch("paper")
     if abs(lam / lam_biot - 1.0) < 1e-9:
@@ -168,13 +163,10 @@ def _plot_determinant(path: Path, lam: float, alpha_max: float) -> None:
 
 @app.command("similarity", cls=OneLineCommand)
 def similarity_command(
-    a: float = typer.Option(..., "--a", help="Opening parameter a of the cusp y = (a x)^(2/3); > 0.",
-                            callback=in_range(OPENING)),
+    a: float = option(..., OPENING, "--a"),
     out: Path = typer.Option(Path("theory-similarity"), "--out", help="Output directory.",
                              callback=output_folder()),
-    eps: list[float] = typer.Option([0.25, 0.5, 1.0], "--eps",
-                                    help="Values of eps for the parametric curves (repeatable); >= 0.",
-                                    callback=in_range(EPS)),
+    eps: list[float] = option([0.25, 0.5, 1.0], EPS, "--eps"),
 ) -> None:
     """Draw the similarity function Phi(xi; a) with its limits and the parametric curves for several eps."""
     from crease.theory import similarity as sim
