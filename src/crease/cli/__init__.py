@@ -16,6 +16,7 @@ import typer
 import crease
 from crease.cli.common import job_options, reporting
 from crease.errors import ConfigError
+from crease.experiment.cli_options import OneLineCommand
 
 app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True)
 
@@ -74,7 +75,7 @@ def _register() -> None:
                                                      "directory of CONFIG, which then resumes or reports done)."))
     params = [sig.parameters["config"], *extra]
     run_config.__signature__ = inspect.Signature(params)
-    app.command("run")(run_config)
+    app.command("run", cls=OneLineCommand)(run_config)
 
 
 _register()
@@ -95,6 +96,8 @@ for _module, _attr, _name in _SUBAPPS:
     _sub = getattr(importlib.import_module(_module), _attr)
     if _name is None:
         for _cmd in _sub.registered_commands:
+            # click's usage errors (an unknown option, a value that is not a number) in one line too
+            _cmd.cls = OneLineCommand
             app.registered_commands.append(_cmd)
     else:
         app.add_typer(_sub, name=_name)

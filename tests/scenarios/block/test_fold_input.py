@@ -20,6 +20,9 @@ CREASE = [sys.executable, "-m", "crease"]
     # no equilibrium crease exists above the stretch lambda_0 = 0.6474 at which it vanishes
     (["--stretch", "0.66"], "lambda_0"),
     (["--stretch-range", "0.63", "0.65", "3"], "lambda_0"),
+    (["--threads", "0"], "--threads must be an integer in [1, 256] (got 0)"),
+    (["--threads", "-1"], "--threads must be an integer in [1, 256] (got -1)"),
+    (["--stretch", "x"], "error: Invalid value for '--stretch'"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"

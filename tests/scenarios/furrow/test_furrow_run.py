@@ -97,6 +97,17 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     (["--final-volume", "0"], "--final-volume"),
     (["--tip-size", "0"], "--tip-size"),
     (["--control", "volume"], "--control"),
+    # a geometry the mesher cannot build is refused at once: R/ell outside [0.05, 50]
+    (["--radius", "1000"], "--radius must be between 0.05 and 50 gaps ell = 2.4 mm"),
+    (["--gap", "1e-6"], "--radius must be between 0.05 and 50 gaps ell = 1e-06 mm"),
+    # an option that would be ignored is refused
+    (["--control", "tip", "--inclusion", "contracting"], "--control must be deflection with --inclusion contracting"),
+    (["--max-step", "10"], "--max-step must be in (0, 1) (got 10.0)"),
+    (["--threads", "0"], "--threads must be an integer in [1, 256] (got 0)"),
+    (["--threads", "-1"], "--threads must be an integer in [1, 256] (got -1)"),
+    # click's own usage errors are one line too
+    (["--radius", "abc"], "error: Invalid value for '--radius'"),
+    (["--config", "x.toml"], "error: No such option: --config"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"
