@@ -85,3 +85,25 @@ def test_registered_in_the_main_command():
     result = runner.invoke(main_app, ["theory", "--help"])
     assert result.exit_code == 0
     assert "exponents" in result.output and "similarity" in result.output
+
+
+def test_figures_are_lettered_labelled_and_files_get_the_umask(tmp_path):
+    import importlib.util
+    import os
+    from pathlib import Path
+
+    from crease.theory.cli import build_determinant_figure, build_similarity_figure
+
+    spec = importlib.util.spec_from_file_location("_figure_checks", Path(__file__).parent / "plots" / "figure_checks.py")
+    checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(checks)
+    checks.check_layout(build_determinant_figure(1.5, 2.0))
+    fig = build_similarity_figure(1.3, [0.2, 0.7])
+    checks.check_layout(fig)
+    assert "epsilon = 0.7" in " ".join(checks.legend_texts(fig))
+    mask = os.umask(0)
+    os.umask(mask)
+    result = _run("similarity", "--a", 1.3, "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    for name in ("summary.json", "figures/similarity.png"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o666 & ~mask, name

@@ -3,15 +3,12 @@
 Thin: options are checked where they are declared, before any work (one line ``error: ...`` on stderr
 naming the option and its range, exit code 2; ``--out`` must be a writable folder whose parent
 exists), the work is done by :mod:`crease.theory`. Outputs follow the run-directory contract:
-``summary.json`` (written atomically) and ``figures/*.png``.
+``summary.json`` and ``figures/*.png``, written atomically with the user's umask (:mod:`crease.io`),
+the figures lettered, labelled and with their legend under the panels (:mod:`crease.plots.style`).
 """
 
 from __future__ import annotations
 
-import json
-import os
-import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -19,8 +16,10 @@ import numpy as np
 import typer
 
 from crease.experiment.cli_options import OneLineCommand, option, output_folder
-from crease.params import Spec
 from crease.experiment.cli_options import fail as _fail
+from crease.io import versions, write_json_atomic
+from crease.params import Spec
+from crease.plots.style import legend_below, new_figure, panel_title, save
 
 app = typer.Typer(help="Theory: cusp exponents (linearised analysis near C) and the similarity function.",
                   no_args_is_help=True)
@@ -37,44 +36,6 @@ OPENING = Spec("opening parameter a of the cusp y = (a x)^(2/3)", gt=0, le=1e3)
 CONVENTION = Spec("paper: lambda as in the paper's g (stretch 1/lambda along the cusp line); map: lambda is the "
                   "stretch along the cusp line (x = lambda X)", choices=("paper", "map"))
 EPS = Spec("values of eps for the parametric curves (repeatable)", ge=0, le=100.0)
-
-
-def _write_json_atomic(path: Path, payload: dict) -> None:
-    """Write ``payload`` to ``path`` through a temporary file in the same directory and os.replace."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(payload, fh, indent=2, sort_keys=True)
-            fh.write("\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _versions() -> dict:
-    import matplotlib
-    import scipy
-
-    try:
-        from crease import __version__ as crease_version
-    except ImportError:  # pragma: no cover
-        crease_version = "unknown"
-    return {"crease": crease_version, "numpy": np.__version__, "scipy": scipy.__version__,
-            "matplotlib": matplotlib.__version__, "python": sys.version.split()[0]}
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 @app.command("exponents", cls=OneLineCommand)
@@ -109,8 +70,7 @@ def exponents_command(
     out.mkdir(exist_ok=True)
     fig_dir = out / "figures"
     fig_dir.mkdir(exist_ok=True)
-    figure = fig_dir / "determinant.png"
-    _plot_determinant(figure, lam, alpha_max)
+    figure = save(build_determinant_figure(lam, alpha_max), fig_dir / "determinant.png")
 
     summary = {
         "kind": "theory-exponents",
@@ -130,19 +90,20 @@ def exponents_command(
                        "(true normal) at theta = pi; columns: particular solution (A), f_1 (B)",
         "figures": [str(figure.relative_to(out))],
         "timing": {"total_s": elapsed},
-        "versions": _versions(),
+        "versions": versions(),
     }
-    _write_json_atomic(out / "summary.json", summary)
+    write_json_atomic(out / "summary.json", summary)
     typer.echo(f"exponents in (0, {alpha_max:g}]: " + ", ".join(f"{a:.10g}" for a in zeros))
     typer.echo(f"dominant regular exponent: {dominant:.10g}")
 
 
-def _plot_determinant(path: Path, lam: float, alpha_max: float) -> None:
+def build_determinant_figure(lam: float, alpha_max: float):
+    """D(alpha) for a few stretches and the one asked (a matplotlib Figure)."""
     from crease.theory import exponents as ex
 
-    plt = _pyplot()
     alphas = np.linspace(1e-3, alpha_max, 400)
-    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    fig = new_figure((6.0, 4.4))
+    ax = fig.subplots()
     stretches = sorted({*_FIGURE_STRETCHES, lam})
     for s in stretches:
         values = np.array([ex.determinant(a, s) for a in alphas])
@@ -152,13 +113,47 @@ def _plot_determinant(path: Path, lam: float, alpha_max: float) -> None:
     for i in range(1, int(2 * alpha_max) + 1):
         ax.axvline(i / 2, color="0.85", lw=0.6, zorder=0)
     ax.axhline(0.0, color="k", lw=0.6)
-    ax.set_xlabel(r"$\alpha$")
-    ax.set_ylabel(r"$D(\alpha,\lambda)/\max_\alpha|D|$")
-    ax.set_title("Cusp determinant (paper convention)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    ax.set_xlabel(r"cusp exponent $\alpha$")
+    ax.set_ylabel(r"$D(\alpha,\lambda)/\max_\alpha|D|$ (dimensionless)")
+    panel_title(ax, "a", "cusp determinant (paper convention)")
+    legend_below(fig, ncols=3)
+    return fig
+
+
+def build_similarity_figure(a: float, eps: list[float]):
+    """Phi(xi; a) with its limits, on linear and logarithmic axes, and the parametric curves of the
+    cusp regularised by each eps (a matplotlib Figure)."""
+    from crease.theory import similarity as sim
+
+    fig = new_figure((14.0, 4.8))
+    ax1, ax2, ax3 = fig.subplots(1, 3)
+    xi = np.linspace(-6.0, 6.0, 601)
+    phi = sim.similarity_function(xi, a)
+    ax1.plot(xi, phi, "r", lw=2, label=r"$\Phi(\xi; a)$")
+    ax1.plot(xi, sim.similarity_tip_limit(xi), "k:", label=r"tip: $\xi^2/2$")
+    ax1.plot(xi, sim.similarity_far_limit(xi, a), "k--", label=r"far field: $(a|\xi|)^{2/3}$")
+    ax1.set_ylim(0.0, 1.2 * phi.max())
+    ax1.set_xlabel(r"$\xi = x\kappa^{3/4}$ (ell = 1)")
+    ax1.set_ylabel(r"$\eta = y\kappa^{1/2}$ (ell = 1)")
+    panel_title(ax1, "a", f"similarity function, a = {a:g}")
+    xi_log = np.geomspace(1e-3, 1e5, 400)
+    ax2.loglog(xi_log, sim.similarity_function(xi_log, a), "r", lw=2)
+    ax2.loglog(xi_log, sim.similarity_tip_limit(xi_log), "k:")
+    ax2.loglog(xi_log, sim.similarity_far_limit(xi_log, a), "k--")
+    ax2.set_ylim(1e-7, 10 * sim.similarity_function(xi_log[-1], a))
+    ax2.set_xlabel(r"$|\xi|$ (ell = 1)")
+    ax2.set_ylabel(r"$\Phi$ (ell = 1)")
+    panel_title(ax2, "b", "tip parabola and far-field cusp")
+    s = np.linspace(-3.0, 3.0, 601)
+    for e in sorted({0.0, *eps}):
+        x, y = sim.cusp_curve(s, e, a)
+        ax3.plot(x, y, "k--" if e == 0.0 else "-", lw=1.0, label=rf"$\epsilon = {e:g}$"
+                 + (" (cusp)" if e == 0.0 else rf", $\kappa = {e**-2:.3g}$"))
+    ax3.set_xlabel("x / ell")
+    ax3.set_ylabel("y / ell")
+    panel_title(ax3, "c", r"$x = \epsilon s + s^3/(2^{3/2}a),\ y = s^2/2$")
+    legend_below(fig, ncols=4)
+    return fig
 
 
 @app.command("similarity", cls=OneLineCommand)
@@ -171,44 +166,11 @@ def similarity_command(
     """Draw the similarity function Phi(xi; a) with its limits and the parametric curves for several eps."""
     from crease.theory import similarity as sim
 
-    plt = _pyplot()
     out.mkdir(exist_ok=True)
     fig_dir = out / "figures"
     fig_dir.mkdir(exist_ok=True)
-    figure = fig_dir / "similarity.png"
+    figure = save(build_similarity_figure(a, eps), fig_dir / "similarity.png")
 
-    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(14.0, 4.0))
-    xi = np.linspace(-6.0, 6.0, 601)
-    phi = sim.similarity_function(xi, a)
-    ax1.plot(xi, phi, "r", lw=2, label=r"$\Phi(\xi; a)$")
-    ax1.plot(xi, sim.similarity_tip_limit(xi), "k:", label=r"$\xi^2/2$")
-    ax1.plot(xi, sim.similarity_far_limit(xi, a), "k--", label=r"$(a|\xi|)^{2/3}$")
-    ax1.set_ylim(0.0, 1.2 * phi.max())
-    ax1.set_xlabel(r"$\xi = x\kappa^{3/4}$")
-    ax1.set_ylabel(r"$\eta = y\kappa^{1/2}$")
-    ax1.set_title(f"similarity function, a = {a:g}")
-    ax1.legend(fontsize=8)
-    xi_log = np.geomspace(1e-3, 1e5, 400)
-    ax2.loglog(xi_log, sim.similarity_function(xi_log, a), "r", lw=2, label=r"$\Phi$")
-    ax2.loglog(xi_log, sim.similarity_tip_limit(xi_log), "k:", label=r"$\xi^2/2$")
-    ax2.loglog(xi_log, sim.similarity_far_limit(xi_log, a), "k--", label=r"$(a\xi)^{2/3}$")
-    ax2.set_ylim(1e-7, 10 * sim.similarity_function(xi_log[-1], a))
-    ax2.set_xlabel(r"$|\xi|$")
-    ax2.set_ylabel(r"$\Phi$")
-    ax2.set_title("tip parabola and far-field cusp")
-    ax2.legend(fontsize=8)
-    s = np.linspace(-3.0, 3.0, 601)
-    for e in sorted({0.0, *eps}):
-        x, y = sim.cusp_curve(s, e, a)
-        ax3.plot(x, y, "k--" if e == 0.0 else "-", lw=1.0, label=rf"$\epsilon = {e:g}$"
-                 + (" (cusp)" if e == 0.0 else rf", $\kappa = {e**-2:.3g}$"))
-    ax3.set_xlabel("x")
-    ax3.set_ylabel("y")
-    ax3.set_title(r"$x = \epsilon s + s^3/(2^{3/2}a),\ y = s^2/2$")
-    ax3.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(figure, dpi=120)
-    plt.close(fig)
 
     check_xi = np.geomspace(1e-6, 1e6, 61)
     summary = {
@@ -219,8 +181,8 @@ def similarity_command(
         "max_relative_residual": float(np.max(np.abs(sim.similarity_residual(
             check_xi, sim.similarity_function(check_xi, a), a)))),
         "figures": [str(figure.relative_to(out))],
-        "versions": _versions(),
+        "versions": versions(),
     }
     summary["kappa"] = [k if np.isfinite(k) else None for k in summary["kappa"]]
-    _write_json_atomic(out / "summary.json", summary)
+    write_json_atomic(out / "summary.json", summary)
     typer.echo(f"wrote {figure}")
