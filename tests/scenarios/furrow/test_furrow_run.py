@@ -71,6 +71,23 @@ def test_run_directory_is_complete_and_round_trips(coarse_run):
     assert not (res.path / "checkpoint").exists()
 
 
+def test_the_fits_in_summary_json_are_determined_or_null_with_a_reason(coarse_run):
+    """The fig2-plane run of a few steps: every fitted value in summary.json is either null, its fit
+    saying why, or a number larger than its uncertainty (never 774.6 +- 140780)."""
+    fits = json.loads((coarse_run.path / "summary.json").read_text())["fits"]
+    assert {"curvature", "similarity"} <= set(fits)
+    for name, fit in fits.items():
+        for key, value in fit.items():
+            err = fit.get(f"{key}_err")
+            if value is None and f"{key}_err" in fit:
+                reason = fit.get("reason_fixed_exponent" if key.endswith("_fixed_exponent") else "reason")
+                assert isinstance(reason, str) and reason, (name, key)
+            elif isinstance(err, float):
+                assert abs(err) < abs(value), (name, key, value, err)
+    c = fits["curvature"]
+    assert c["exponent"] is None or c["exponent_err"] < c["exponent"]
+
+
 def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     """Prescribing the surface stretch next to the tip instead of d gives the same equilibria."""
     from scipy.interpolate import CubicSpline
