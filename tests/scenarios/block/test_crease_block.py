@@ -73,6 +73,22 @@ def test_run_directory_is_complete_and_round_trips(crease_run):
         assert "units" in ds[name].attrs
     assert (out / "figures" / "crease.png").stat().st_size > 10_000
     assert (out / "fields" / "crease.pvd").exists()
+    raw = io.read_dataset(out / "branch.nc")  # CF conventions, as every scenario's branch.nc
+    assert raw.attrs["Conventions"].startswith("CF-") and raw.attrs["H_units"] == "m"
+    for name in list(raw.data_vars) + list(raw.coords):
+        assert raw[name].attrs.get("units") and raw[name].attrs.get("long_name"), name
+    # ParaView: every saved .vtu in the .pvd, 3-component displacement, every field finite
+    import xml.etree.ElementTree as ET
+
+    import meshio
+
+    listed = [d.get("file") for d in ET.parse(out / "fields" / "crease.pvd").getroot().iter("DataSet")]
+    assert listed == sorted(p.name for p in (out / "fields").glob("*.vtu")) and listed
+    for name in listed:
+        m = meshio.read(out / "fields" / name)
+        assert m.point_data["displacement"].shape[1] == 3
+        for values in [*m.point_data.values(), *(c[0] for c in m.cell_data.values())]:
+            assert np.all(np.isfinite(values)), name
     # the fold length was requested and reached to 1e-3
     assert float(ds.fold_length[-1]) == pytest.approx(0.0429, rel=2e-3)
     # the compressed block is below the Maxwell stretch of a small crease, and the crease lowers E

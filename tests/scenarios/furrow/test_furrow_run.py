@@ -1,6 +1,7 @@
 """The furrow job end to end: run directory, bad input, checkpoint and resume."""
 
 import json
+import re
 import os
 import signal
 import subprocess
@@ -86,6 +87,28 @@ def test_the_fits_in_summary_json_are_determined_or_null_with_a_reason(coarse_ru
                 assert abs(err) < abs(value), (name, key, value, err)
     c = fits["curvature"]
     assert c["exponent"] is None or c["exponent_err"] < c["exponent"]
+
+
+def test_a_run_that_cannot_progress_stops_with_the_reason(tmp_path, monkeypatch):
+    """Newton fails from step 4 on at every step size: the run halves the step down to --min-step and
+    stops there, saying so in summary.json, with the three steps it made."""
+    from crease.errors import ConvergenceError
+    from crease.scenarios.furrow import branch
+
+    real = branch.FurrowBranch.solve
+
+    def solve(self, step):
+        if step > 3:
+            raise ConvergenceError("Newton did not converge")
+        return real(self, step)
+
+    monkeypatch.setattr(branch.FurrowBranch, "solve", solve)
+    res = run_furrow(FurrowConfig.from_preset("fig2-plane", **COARSE), tmp_path / "run", progress=False)
+    summary = json.loads((res.path / "summary.json").read_text())
+    assert summary["stop_reason"] == "solver_failure" and summary["steps"] == 3
+    # the smallest step in the control's own units (d/ell here: --min-step scaled by dd/dV)
+    assert re.fullmatch(r"Newton did not converge \(step size below [0-9.e+-]+\)", summary["stop_message"])
+    assert read_dataset(res.path / "branch.nc").sizes["step"] == 4
 
 
 def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):

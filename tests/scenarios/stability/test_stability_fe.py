@@ -101,6 +101,21 @@ def test_run_directory(tmp_path, monkeypatch):
     assert summary["critical_stretch"] == float(ds.critical_stretch.values[-1])
     assert summary["half_space"]["stretch"] == layer.half_space_stretch()
     assert job.run_stability(cfg, out) == summary  # finished: reported, not rerun
+    # branch.nc follows the CF conventions as every scenario's does
+    assert ds.attrs["Conventions"].startswith("CF-") and ds.attrs["kind"] == "stability"
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
+    # the figure: lettered, labelled panels, the legend under them
+    import importlib.util
+    from pathlib import Path
+
+    from crease.plots.stability import build_stability_figure
+
+    spec = importlib.util.spec_from_file_location("_figure_checks",
+                                                  Path(__file__).parents[2] / "plots" / "figure_checks.py")
+    checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(checks)
+    checks.check_layout(build_stability_figure(out))
 
 
 def test_critical_wavenumber_inside_the_sweep_is_refined(monkeypatch):
