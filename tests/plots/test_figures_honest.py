@@ -122,3 +122,67 @@ def test_the_overlay_of_runs_is_lettered_and_honest(tmp_path):
     check_layout(fig)
     assert "(b) Phi: not determined (no run determines a)" in legend_texts(fig)
     assert not [ln for ln in fig.axes[1].lines if ln.get_gid() == "phi"]
+
+
+def test_the_cycle_figure_is_lettered_and_says_what_is_not_determined():
+    """Paper Fig. 2 of a cycle (furrow down, crease down, crease up, furrow up), with d_b and a fold law
+    that are not determined: said so in the legend, no curve drawn."""
+    import xarray as xr
+
+    from crease.plots.cycle import build_cycle_figure
+
+    ell, d_c, k = 2.4e-3, 0.6, 0.05
+    d_f = np.linspace(0.3, 0.55, 12)
+    d_cr = np.linspace(0.5, 0.7, 8)
+    d = np.concatenate([d_f, d_cr, d_cr[::-1], d_f[::-1]])
+    crease = np.r_[np.zeros(12), np.ones(16), np.zeros(12)]
+    up = np.r_[np.zeros(20), np.ones(20)]
+    kappa = np.where(crease == 0, k * (d_c - d) ** -2.0, np.inf) / ell
+    L = np.where(crease == 1, 0.3 * np.sqrt(np.clip(d - 0.45, 0, None)), 0.0) * ell
+    ds = xr.Dataset({"d": ("step", d * ell), "kappa": ("step", kappa), "fold_length": ("step", L),
+                     "branch": ("step", crease.astype(np.int8)), "direction": ("step", up.astype(np.int8))},
+                    attrs={"ell": ell})
+    fits = {"curvature": {"k_fixed_exponent": k, "d_c_fixed_exponent": d_c, "window": [0.3, 0.55]},
+            "fold": {"c": None, "d0": None, "reason": "d0: the uncertainty is larger than the value"}}
+    transition = {"d_b": None, "d_b_reason": "no jump seen", "d_maxwell": 0.52, "d0": 0.45}
+    fig = build_cycle_figure(ds, fits, transition)
+    check_layout(fig)
+    texts = [" ".join(t.split()) for t in legend_texts(fig)]  # long entries are wrapped
+    assert "(b) eq. (2): not determined (d0: the uncertainty is larger than the value)" in texts, texts
+    assert "(b) d_b: not determined (no jump seen)" in texts, texts
+    assert any(t.startswith("eq. (1), n = 2: k = 0.05") for t in texts), texts
+    assert "d_M = 0.52 ell" in texts and "furrow, re-inflation" in texts
+
+
+def test_the_crease_branch_figure_is_lettered_and_says_when_the_fold_law_is_not_determined(tmp_path):
+    """``crease fold --stretch-range``: L(lambda) on the square-root law and Delta E ~ L^4; with three
+    creases the law is not determined, and says why."""
+    from crease.io import branch_dataset, write_dataset_atomic
+    from crease.plots.block import build_branch_figure
+
+    H, mu = 1e-2, 1e3
+    for n, determined in ((6, True), (3, False)):
+        lam = np.linspace(0.6, 0.64, n)
+        L = 0.5 * np.sqrt(0.6474 - lam)
+        variables = {"stretch": (lam, "1", "compression"), "fold_length": (L * H, "m", "fold length"),
+                     "energy": (np.zeros(n), "J/m", "E"),
+                     "energy_difference": (-2.0 * L**4 * mu * H**2, "J/m", "E - E_h"),
+                     "edge_intensity": (np.zeros(n), "Pa m^(1/2)", "K at C")}
+        for name, units in (("fold_reference_length", "m"), ("y_T", "m"), ("y_C", "m"), ("max_penetration", "m"),
+                            ("profile_x", "m"), ("profile_y", "m"), ("traction_distance", "m"),
+                            ("max_tension", "Pa"), ("traction", "Pa")):  # not drawn here
+            variables[name] = (np.full(n, np.nan), units, name)
+        ds = branch_dataset("fold", np.arange(n), variables,
+                            parameters={"H": (H, "m", "block size"), "mu": (mu, "Pa", "shear modulus")})
+        run = tmp_path / f"run{n}"
+        run.mkdir()
+        write_dataset_atomic(run / "branch.nc", ds)
+        fig = build_branch_figure(run)
+        check_layout(fig)
+        texts = [" ".join(t.split()) for t in legend_texts(fig)]  # long entries are wrapped
+        fitted = [ln for ln in fig.axes[0].lines if ln.get_gid() == "fit-fold"]
+        if determined:
+            assert fitted and any("lambda_0 = 0.6474" in t for t in texts), texts
+        else:
+            assert not fitted
+            assert "(a) L = c sqrt(H (lambda_0 - lambda)): not determined (3 creases (need 4))" in texts, texts

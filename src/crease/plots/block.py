@@ -144,7 +144,9 @@ def build_branch_figure(run: Path | str):
         not_determined(ax_a, "L = c sqrt(H (lambda_0 - lambda))",
                        fit.get("reason") if fit else f"{lam.size} creases (need 4)")
     ax_a.set_ylim(bottom=0)
-    ins = ax_a.inset_axes(free_corner(ax_a, lam, L, size=(0.4, 0.38)))
+    # the corner free of the data and of the fitted curve, which runs down to L = 0 at lambda_0
+    drawn_x, drawn_y = (np.r_[lam, lf], np.r_[L, Lf]) if determined else (lam, L)
+    ins = ax_a.inset_axes(free_corner(ax_a, drawn_x, drawn_y, size=(0.4, 0.38)))
     ins.plot(lam, L**2, "o", ms=3)
     if determined:
         ins.plot(lf, Lf**2, "r-")

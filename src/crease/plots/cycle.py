@@ -24,7 +24,14 @@ def _arrows(ax, x, y, color) -> None:
 
 
 def cycle_figure(ds: xr.Dataset, fits: dict, transition: dict, path: Path | str) -> Path:
-    """Write paper Fig. 2 of a cycle to ``path`` (PNG and PDF); returns the PNG path."""
+    """Write paper Fig. 2 of a cycle (:func:`build_cycle_figure`) to ``path`` (PNG and PDF); returns the
+    PNG path."""
+    return save(build_cycle_figure(ds, fits, transition), path, formats=("png", "pdf"))
+
+
+def build_cycle_figure(ds: xr.Dataset, fits: dict, transition: dict):
+    """Paper Fig. 2 of a cycle: (a) the tip radius, (b) the fold length against d, both branches and
+    directions, with the transition points and the laws where determined (a matplotlib Figure)."""
     ell = float(ds.attrs["ell"])
     d = ds["d"].values / ell
     br, dr = ds["branch"].values, ds["direction"].values
@@ -75,4 +82,4 @@ def cycle_figure(ds: xr.Dataset, fits: dict, transition: dict, path: Path | str)
     panel_title(ax_a, "a", "tip radius against deflection")
     panel_title(ax_b, "b", "fold length against deflection")
     legend_below(fig)
-    return save(fig, path, formats=("png", "pdf"))
+    return fig
