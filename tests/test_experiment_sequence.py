@@ -83,6 +83,29 @@ def test_branch_follows_the_cf_conventions(analysed):
     assert ds["kappa_reason"].values[0] == "flat frame: no tip" and ds["kappa_reason"].values[-1] == ""
 
 
+def test_an_analysis_is_repeated_from_its_own_config(analysed, tmp_path):
+    """``crease run DIR/config.toml``: into another directory the same branch again, into its own it
+    is done and changes nothing."""
+    config = analysed.run.config
+    r = runner.invoke(app, ["run", str(config), "--out", str(tmp_path / "again"), "--no-progress"])
+    assert r.exit_code == 0, r.output
+    again, first = read_dataset(tmp_path / "again" / "branch.nc"), read_dataset(analysed.run.branch)
+    for name in ("d", "kappa", "kappa_cusp", "a", "surface_x"):
+        np.testing.assert_array_equal(again[name].values, first[name].values, err_msg=name)
+    assert list(again["kappa_reason"].values) == list(first["kappa_reason"].values)
+    before = analysed.run.summary.read_text()
+    r = runner.invoke(app, ["run", str(config), "--no-progress"])
+    assert r.exit_code == 0, r.output
+    assert analysed.run.summary.read_text() == before
+    # a configuration the analysis does not know is one line naming it
+    bad = tmp_path / "bad.toml"
+    bad.write_text(config.read_text().replace("[analysis]", "[analysis]\nsmoth_px = 2.0"))
+    r = runner.invoke(app, ["run", str(bad), "--out", str(tmp_path / "bad")])
+    assert r.exit_code == 2 and r.stderr.strip() == \
+        "error: CONFIG: unknown parameter(s) smoth_px for ShadowgraphOptions", r.stderr
+    assert not (tmp_path / "bad").exists()
+
+
 def test_d_and_kappa_per_frame(analysed, synthetic):
     _, truth = synthetic
     ds = analysed.branch
@@ -194,6 +217,10 @@ def test_cli_particles(tmp_path):
         assert L[i] == pytest.approx(truth["frames"][i]["L"], rel=0.05)
     assert (tmp_path / "run" / "tracks.nc").exists() and (tmp_path / "run" / "displacement.nc").exists()
     assert (tmp_path / "run" / "summary.json").exists()
+    # repeated from its own config.toml: the same fold lengths
+    r = runner.invoke(app, ["run", str(tmp_path / "run" / "config.toml"), "--out", str(tmp_path / "again")])
+    assert r.exit_code == 0, r.output
+    np.testing.assert_array_equal(read_dataset(tmp_path / "again" / "branch.nc")["fold_length"].values, L)
 
 
 def test_an_analysis_directory_is_a_job_run_directory(analysed, synthetic, tmp_path):

@@ -43,6 +43,23 @@ SCENARIOS = {
 }
 
 
+#: the image analyses (``crease analyze ...``) a config.toml can describe too
+ANALYSES = ("shadowgraph", "particles")
+
+
+def _rerun_analysis(values: dict, out: Path, force: bool) -> None:
+    from crease.errors import CreaseError
+    from crease.experiment.sequence import rerun
+
+    try:
+        res = rerun(values, out, force=force)
+    except ConfigError:
+        raise
+    except CreaseError as exc:  # an unreadable image: one line, as from crease analyze
+        raise ConfigError(str(exc)) from None
+    typer.echo(f"results: {res.run.path}/ (branch.nc, summary.json)")
+
+
 def _load(ref: str):
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
@@ -57,12 +74,14 @@ def run_config(config: Path = typer.Argument(..., help="A run's config.toml (or 
         except (OSError, tomllib.TOMLDecodeError) as exc:
             raise ConfigError(f"CONFIG: cannot read '{config}' ({exc})") from None
         kind = values.pop("kind", None)
-        if kind not in SCENARIOS:
-            raise ConfigError(f"CONFIG: 'kind' must be one of {', '.join(SCENARIOS)} (got {kind!r})")
-        cls_ref, module = SCENARIOS[kind]
-        cfg = _load(cls_ref).from_dict(values)
         out = options.pop("out")
         out = config.parent if out is None else out
+        if kind in ANALYSES:
+            return _rerun_analysis({"kind": kind, **values}, out, options["force"])
+        if kind not in SCENARIOS:
+            raise ConfigError(f"CONFIG: 'kind' must be one of {', '.join([*SCENARIOS, *ANALYSES])} (got {kind!r})")
+        cls_ref, module = SCENARIOS[kind]
+        cfg = _load(cls_ref).from_dict(values)
         importlib.import_module(module).run(cfg, out=out, **options)
 
 

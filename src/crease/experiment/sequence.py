@@ -21,7 +21,7 @@ import logging
 import math
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Callable
 
@@ -352,6 +352,33 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
             return _finished(job)
         return _shadowgraph_run(job, seq, refs, path, down, scale, ell, ell_mm, geometry, reference_used,
                                 ref_edge, opts, strict, workers, progress, figures, t0)
+
+
+def rerun(config: dict, out: Path | str, *, force: bool = False) -> RunResult:
+    """Repeat the analysis a run directory's ``config.toml`` describes (``crease run DIR/config.toml``):
+    the same analysis into its own directory is reported done, into another one it is made again."""
+    try:
+        kind, inp, phys = config["kind"], config["input"], config["physics"]
+        analysis = dict(config["analysis"])
+        common = {"scale_um": inp["scale_um_per_px"], "out": out, "down": inp["down"],
+                  "ell_mm": None if phys["ell_assumed"] else phys["ell_mm"], "geometry": phys["geometry"],
+                  "strict": analysis.pop("strict"), "figures": config.get("figures", True), "force": force}
+        if kind == "shadowgraph":
+            analysis.pop("reference_used", None)  # found again from the frames
+            extra = {k: analysis.pop(k) for k in ("reference", "reference_frame", "workers")}
+            options, cls = analysis, ShadowgraphOptions
+        else:
+            extra = {"shadowgraph_run": inp.get("shadowgraph_run"), "grid_step_px": config.get("grid_step_px")}
+            options, cls = analysis, ParticleOptions
+    except KeyError as exc:
+        raise ConfigError(f"CONFIG: no {exc} in this {config.get('kind', 'analysis')} configuration") from None
+    unknown = sorted(set(options) - {f.name for f in fields(cls)})
+    if unknown:
+        raise ConfigError(f"CONFIG: unknown parameter(s) {', '.join(unknown)} for {cls.__name__}")
+    opts = cls(**options)
+    if kind == "shadowgraph":
+        return analyse_shadowgraph(inp["path"], opts=opts, **extra, **common)
+    return analyse_particles(inp["path"], opts=opts, **extra, **common)
 
 
 def _finished(job: Job) -> RunResult:
