@@ -100,6 +100,19 @@ CASES = [
     (SIMILARITY + ["--eps", "-1"], "--eps must be"),
     (SIMILARITY[:-1] + ["NOPARENT"], "--out: the parent folder"),
     (["theory", "exponents", "--stretch", "1.5"], "Missing option '--out'"),
+    # click's own usage errors at every level of the command
+    (["nonsense"], "No such command 'nonsense'"),
+    (["--bogus"], "No such option: --bogus"),
+    (["analyze", "nonsense"], "No such command 'nonsense'"),
+    (["synth", "nonsense"], "No such command 'nonsense'"),
+    (["theory", "nope"], "No such command 'nope'"),
+    (SYNTH_SG + ["--bogus"], "No such option: --bogus"),
+    (SYNTH_SG + ["--format", "gif"], "--format must be one of tiff-stack, png, tiff (got 'gif')"),
+    (SYNTH_SG + ["--bits", "12"], "--bits must be one of 8, 16 (got 12)"),
+    (ANALYZE_SG + ["--down", "sideways"], "--down must be one of down, up, left, right (got 'sideways')"),
+    (ANALYZE_SG + ["--reference", "last"], "--reference must be one of auto, far-field, first (got 'last')"),
+    (ANALYZE_P + ["--geometry", "sphere"], "--geometry must be one of plane, axisym (got 'sphere')"),
+    (EXPONENTS + ["--convention", "other"], "--convention must be one of paper, map (got 'other')"),
 ]
 
 
@@ -143,6 +156,12 @@ def test_bad_input_in_a_real_process(tmp_path):
                           timeout=120, env=env)
     assert proc.returncode == 2
     _check_one_line(proc.stderr, "--separation must be in (0, 1000] px (got -3.0)", tmp_path)
+    # an error the analysis finds after it has opened the sequence: still the only line (no progress bar)
+    args = _args(tmp_path, ANALYZE_SG + ["--reference", "first", "--reference-frame", "3"])
+    proc = subprocess.run([sys.executable, "-m", "crease", *args], capture_output=True, text=True,
+                          timeout=120, env=env)
+    assert proc.returncode == 2
+    _check_one_line(proc.stderr, "--reference-frame must be in [0, 0], the frames of", tmp_path)
 
 
 @pytest.mark.parametrize("command", ["shadowgraph", "particles"])

@@ -16,9 +16,10 @@ import typer
 import crease
 from crease.cli.common import job_options, reporting
 from crease.errors import ConfigError
-from crease.experiment.cli_options import OneLineCommand
+from crease.experiment.cli_options import OneLineCommand, OneLineGroup
 
-app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True)
+app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True,
+                  cls=OneLineGroup)
 
 
 def _version(value: bool) -> None:

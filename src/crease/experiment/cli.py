@@ -28,15 +28,18 @@ from crease.experiment import sequence as S
 from crease.experiment import shadowgraph as G
 from crease.experiment import synthetic as Y
 from crease import params
-from crease.experiment.cli_options import OneLineCommand, option, output_folder
+from crease.experiment.cli_options import OneLineCommand, OneLineGroup, option, output_folder
 from crease.experiment.cli_options import fail as _fail
 from crease.experiment.images import SCALE_UM
 from crease.params import Spec
 
-analyze_app = typer.Typer(help="Analyse experimental image sequences into run directories.",
+analyze_app = typer.Typer(help="Analyse experimental image sequences into run directories.", cls=OneLineGroup,
                           no_args_is_help=True)
-synth_app = typer.Typer(help="Make synthetic experiments (images with ground truth) for testing.",
+synth_app = typer.Typer(help="Make synthetic experiments (images with ground truth) for testing.", cls=OneLineGroup,
                         no_args_is_help=True)
+
+#: --down is checked by the library (in any letter case: "Down" is "down"), before any work
+_DOWN = typer.Option("down", "--down", help=params.help_text(images.DOWN, str, "down"), show_default=False)
 
 #: The synthetic experiments' physical parameters (lengths in ell).
 K = Spec("prefactor k of kappa ell = k ((d_c - d)/ell)^-2", gt=0, le=1e3)
@@ -51,17 +54,29 @@ L_MAX = Spec("last fold length", unit="px", gt=0, le=8192)
 
 @contextmanager
 def _progress(total: int, label: str, enabled: bool) -> Iterator:
-    """A rich progress bar over frames (on stderr); yields the per-frame callback."""
+    """A rich progress bar over frames (on stderr); yields the per-frame callback. The bar starts with
+    the first frame done, so that an error found before it (a bad reference frame, mixed frame sizes)
+    is the only line on stderr."""
     if not enabled:
         yield None
         return
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-    with Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
-                  console=Console(stderr=True), transient=False) as bar:
-        task = bar.add_task(label, total=total)
-        yield lambda _i: bar.advance(task)
+    bar = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                   console=Console(stderr=True), transient=False)
+    task = bar.add_task(label, total=total)
+
+    def advance(_i) -> None:
+        if not bar.live.is_started:
+            bar.start()
+        bar.advance(task)
+
+    try:
+        yield advance
+    finally:
+        if bar.live.is_started:
+            bar.stop()
 
 
 def _echo_laws(fits: dict, which: tuple[str, ...]) -> None:
@@ -88,7 +103,7 @@ def _analyze_shadowgraph(
     path: Path = typer.Argument(..., help="TIFF stack, image, or folder of PNG/TIFF frames (file-name order)."),
     scale: float = option(..., SCALE_UM, "--scale"),
     out: Path = typer.Option(..., help="Run directory to write.", callback=output_folder()),
-    down: str = option("down", images.DOWN, "--down", tp=str),
+    down: str = _DOWN,
     reference: str = option("auto", S.REFERENCE, "--reference", tp=str),
     reference_frame: int = option(0, replace(P.FRAME_INDEX, help="frame giving the reference level with "
                                              "--reference first"), "--reference-frame", tp=int),
@@ -106,6 +121,7 @@ def _analyze_shadowgraph(
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s %(name)s: %(message)s")
     try:
         opts = G.ShadowgraphOptions(**options)
+        images.check_direction(down)  # before the progress bar starts
         n = _count(path)
         with _progress(n, "shadowgraph", progress) as cb:
             res = analyse_shadowgraph(path, scale_um=scale, out=out, down=down, reference=reference,
@@ -128,7 +144,7 @@ def _analyze_particles(
     path: Path = typer.Argument(..., help="TIFF stack, image, or folder of fluorescence frames."),
     scale: float = option(..., SCALE_UM, "--scale"),
     out: Path = typer.Option(..., help="Run directory to write.", callback=output_folder()),
-    down: str = option("down", images.DOWN, "--down", tp=str),
+    down: str = _DOWN,
     ell: Optional[float] = option(None, S.ELL_MM, "--ell"),
     geometry: str = option("plane", S.GEOMETRY, "--geometry", tp=str),
     shadowgraph: Optional[Path] = typer.Option(None, help="Analysed shadowgraph run of the same frames "
@@ -144,6 +160,7 @@ def _analyze_particles(
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s %(name)s: %(message)s")
     try:
         opts = P.ParticleOptions(**options)
+        images.check_direction(down)  # before the progress bar starts
         n = _count(path)
         with _progress(n, "particles", progress) as cb:
             res = analyse_particles(path, scale_um=scale, out=out, down=down, ell_mm=ell,

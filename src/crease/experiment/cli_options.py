@@ -10,7 +10,7 @@ Click's own usage errors (a missing option, ``--frames nan``) are shortened to o
 from __future__ import annotations
 
 import typer
-from typer.core import TyperCommand
+from typer.core import TyperCommand, TyperGroup
 
 from typing import Any
 
@@ -33,15 +33,30 @@ def _usage_errors() -> tuple[type, ...]:
 _USAGE_ERRORS = _usage_errors()
 
 
+def _one_line(call, *args, **kwargs):
+    """``call(*args, **kwargs)``, a click usage error printed as one line ``error: ...`` (exit status 2)."""
+    try:
+        return call(*args, **kwargs)
+    except _USAGE_ERRORS as exc:
+        typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
+        raise typer.Exit(2) from None
+
+
 class OneLineCommand(TyperCommand):
     """A typer command whose usage errors are one line ``error: ...`` (exit status 2)."""
 
     def make_context(self, info_name, args, parent=None, **extra):
-        try:
-            return super().make_context(info_name, args, parent=parent, **extra)
-        except _USAGE_ERRORS as exc:
-            typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
-            raise typer.Exit(2) from None
+        return _one_line(super().make_context, info_name, args, parent=parent, **extra)
+
+
+class OneLineGroup(TyperGroup):
+    """A typer group whose usage errors (no such command, no such option) are one line too."""
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        return _one_line(super().make_context, info_name, args, parent=parent, **extra)
+
+    def resolve_command(self, ctx, args):
+        return _one_line(super().resolve_command, ctx, args)
 
 
 def fail(exc: Exception) -> None:

@@ -324,7 +324,8 @@ def analyse_shadowgraph(path: Path | str, *, scale_um: float, out: Path | str, d
     reference_used = reference
     if reference in ("first", "auto"):
         if not 0 <= reference_frame < len(seq):
-            raise ConfigError(f"--reference-frame: {reference_frame} is outside 0-{len(seq) - 1}")
+            raise ConfigError(f"--reference-frame must be in [0, {len(seq) - 1}], the frames of "
+                              f"{seq.source} (got {reference_frame})")
         rref = seq.ref(reference_frame)
         try:
             rimg = images.orient(images.read_frame(rref), down)

@@ -15,13 +15,14 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from crease.experiment.cli_options import OneLineCommand, option, output_folder
+from crease.experiment.cli_options import OneLineCommand, OneLineGroup, option, output_folder
 from crease.experiment.cli_options import fail as _fail
 from crease.io import versions, write_json_atomic
 from crease.params import Spec
 from crease.plots.style import legend_below, new_figure, panel_title, save
 
 app = typer.Typer(help="Theory: cusp exponents (linearised analysis near C) and the similarity function.",
+                  cls=OneLineGroup,
                   no_args_is_help=True)
 
 _FIGURE_STRETCHES = (0.6, 1.0, 1.5, 2.0)
