@@ -223,6 +223,8 @@ def test_fields_are_a_paraview_time_series_in_the_units_of_the_branch(coarse_run
     fields = coarse_run.path / "fields"
     listed = [d.get("file") for d in ET.parse(fields / "fields.pvd").getroot().iter("DataSet")]
     assert listed == sorted(p.name for p in fields.glob("*.vtu")) and len(listed) >= 2
+    # the units are stated, and they are those of branch.nc
+    assert "lengths in m, pressure in Pa, det_F dimensionless" in (fields / "fields.pvd").read_text()
     ds = coarse_run.branch
     for name in listed:
         m = meshio.read(fields / name)
