@@ -186,3 +186,20 @@ def test_the_crease_branch_figure_is_lettered_and_says_when_the_fold_law_is_not_
         else:
             assert not fitted
             assert "(a) L = c sqrt(H (lambda_0 - lambda)): not determined (3 creases (need 4))" in texts, texts
+
+
+def test_a_tip_stretch_that_follows_no_law_is_not_determined():
+    """A tip stretch of noise about 0.6, unrelated to the curvature: c and lambda_* are null with the
+    reason, and the figure says so instead of drawing the law."""
+    ds = make_branch(np.random.default_rng(12), crease=False)
+    noise = 0.6 + 0.05 * np.random.default_rng(5).standard_normal(ds.sizes["step"])
+    ds = ds.assign(tip_stretch=("step", noise, {"units": "1"}))
+    fits = analysis.analyse_branch(ds)
+    fit = fits["tip_stretch"]
+    assert fit["c"] is None and fit["lambda_star"] is None and fit["kappa_ell_at_biot"] is None
+    assert fit["reason"] == "tip-stretch fit not determined: c: the uncertainty is larger than the value"
+    fig = plots.build_tip_stretch_figure(ds, fits)
+    check_layout(fig)
+    assert not [ln for ax in fig.axes for ln in ax.lines if ln.get_gid() == "fit-tip-stretch"]
+    assert any("not determined (tip-stretch fit not determined: c:" in " ".join(t.split())
+               for t in legend_texts(fig)), legend_texts(fig)
