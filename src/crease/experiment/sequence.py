@@ -2,7 +2,8 @@
 
 ``branch.nc`` has one step per frame (``frame``, ``file`` say which), with ``d`` [m], ``kappa`` [1/m],
 ``fold_length`` [m] and the profile ``surface_x``, ``surface_y`` [m] (see docs/run-directory.md), NaN
-for a rejected frame (``rejected`` = 1, ``reason`` says why). The fits in ``summary.json`` are those of
+for a rejected frame (``rejected`` = 1, ``reason`` says why), written with the CF attributes of every
+scenario's (:func:`crease.io.branch_dataset`). The fits in ``summary.json`` are those of
 :func:`crease.analysis.furrow.analyse_branch`, each value the data do not determine ``null`` with a reason
 (:func:`crease.analysis.honest.honest_fits`); the figures those of :func:`crease.plots.furrow.make_figures`
 and ``laws.png`` (:func:`laws_figure`: each law drawn where determined, "not determined (reason)"
