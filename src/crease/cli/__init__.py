@@ -16,8 +16,10 @@ import typer
 import crease
 from crease.cli.common import job_options, reporting
 from crease.errors import ConfigError
+from crease.experiment.cli_options import OneLineCommand, OneLineGroup
 
-app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True)
+app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True,
+                  cls=OneLineGroup)
 
 
 def _version(value: bool) -> None:
@@ -43,6 +45,23 @@ SCENARIOS = {
 }
 
 
+#: the image analyses (``crease analyze ...``) a config.toml can describe too
+ANALYSES = ("shadowgraph", "particles")
+
+
+def _rerun_analysis(values: dict, out: Path, force: bool) -> None:
+    from crease.errors import CreaseError
+    from crease.experiment.sequence import rerun
+
+    try:
+        res = rerun(values, out, force=force)
+    except ConfigError:
+        raise
+    except CreaseError as exc:  # an unreadable image: one line, as from crease analyze
+        raise ConfigError(str(exc)) from None
+    typer.echo(f"results: {res.run.path}/ (branch.nc, summary.json)")
+
+
 def _load(ref: str):
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
@@ -57,12 +76,14 @@ def run_config(config: Path = typer.Argument(..., help="A run's config.toml (or 
         except (OSError, tomllib.TOMLDecodeError) as exc:
             raise ConfigError(f"CONFIG: cannot read '{config}' ({exc})") from None
         kind = values.pop("kind", None)
-        if kind not in SCENARIOS:
-            raise ConfigError(f"CONFIG: 'kind' must be one of {', '.join(SCENARIOS)} (got {kind!r})")
-        cls_ref, module = SCENARIOS[kind]
-        cfg = _load(cls_ref).from_dict(values)
         out = options.pop("out")
         out = config.parent if out is None else out
+        if kind in ANALYSES:
+            return _rerun_analysis({"kind": kind, **values}, out, options["force"])
+        if kind not in SCENARIOS:
+            raise ConfigError(f"CONFIG: 'kind' must be one of {', '.join([*SCENARIOS, *ANALYSES])} (got {kind!r})")
+        cls_ref, module = SCENARIOS[kind]
+        cfg = _load(cls_ref).from_dict(values)
         importlib.import_module(module).run(cfg, out=out, **options)
 
 
@@ -75,7 +96,7 @@ def _register() -> None:
                                                      "directory of CONFIG, which then resumes or reports done)."))
     params = [sig.parameters["config"], *extra]
     run_config.__signature__ = inspect.Signature(params)
-    app.command("run")(run_config)
+    app.command("run", cls=OneLineCommand)(run_config)
 
 
 _register()
@@ -97,6 +118,8 @@ for _module, _attr, _name in _SUBAPPS:
     _sub = getattr(importlib.import_module(_module), _attr)
     if _name is None:
         for _cmd in _sub.registered_commands:
+            # click's usage errors (an unknown option, a value that is not a number) in one line too
+            _cmd.cls = OneLineCommand
             app.registered_commands.append(_cmd)
     else:
         app.add_typer(_sub, name=_name)

@@ -1,18 +1,22 @@
-"""Option callbacks and the command class of ``crease analyze|synth|theory``: every bad option is one
-line ``error: <message>`` on stderr and exit status 2, before any work.
+"""Options and the command class of ``crease analyze|synth|theory``: every bad option is one line
+``error: <message>`` on stderr and exit status 2, before any work.
 
-The checks are those of :mod:`crease.experiment.checks` (the library's own), run while click parses
-the options; click's own usage errors (a missing option, ``--frames nan``) are shortened to one line
-by :class:`OneLineCommand`.
+A numeric option is declared by a :class:`crease.params.Spec` (the library's own, checked where it is
+used too): :func:`option` makes its typer option, help text and check while click parses from it.
+Click's own usage errors (a missing option, ``--frames nan``) are shortened to one line by
+:class:`OneLineCommand`.
 """
 
 from __future__ import annotations
 
 import typer
-from typer.core import TyperCommand
+from typer.core import TyperCommand, TyperGroup
+
+from typing import Any
 
 from crease.errors import ConfigError
-from crease.experiment.checks import Range, check_output_folder
+from crease.experiment.checks import check_output_folder
+from crease.params import Spec, help_text
 
 
 def _usage_errors() -> tuple[type, ...]:
@@ -29,15 +33,30 @@ def _usage_errors() -> tuple[type, ...]:
 _USAGE_ERRORS = _usage_errors()
 
 
+def _one_line(call, *args, **kwargs):
+    """``call(*args, **kwargs)``, a click usage error printed as one line ``error: ...`` (exit status 2)."""
+    try:
+        return call(*args, **kwargs)
+    except _USAGE_ERRORS as exc:
+        typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
+        raise typer.Exit(2) from None
+
+
 class OneLineCommand(TyperCommand):
     """A typer command whose usage errors are one line ``error: ...`` (exit status 2)."""
 
     def make_context(self, info_name, args, parent=None, **extra):
-        try:
-            return super().make_context(info_name, args, parent=parent, **extra)
-        except _USAGE_ERRORS as exc:
-            typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
-            raise typer.Exit(2) from None
+        return _one_line(super().make_context, info_name, args, parent=parent, **extra)
+
+
+class OneLineGroup(TyperGroup):
+    """A typer group whose usage errors (no such command, no such option) are one line too."""
+
+    def make_context(self, info_name, args, parent=None, **extra):
+        return _one_line(super().make_context, info_name, args, parent=parent, **extra)
+
+    def resolve_command(self, ctx, args):
+        return _one_line(super().resolve_command, ctx, args)
 
 
 def fail(exc: Exception) -> None:
@@ -65,9 +84,12 @@ def option_check(check):
     return callback
 
 
-def in_range(rng: Range):
-    """Option callback: the value must lie in ``rng``."""
-    return option_check(rng.check)
+def option(default: Any, spec: Spec, *decls: str, tp: Any = float) -> Any:
+    """A typer option declared by ``spec``: its help (meaning, unit, range, default) and its check while
+    click parses (a value of type ``tp`` that ``spec`` allows, each value of a repeated option)."""
+    shown = None if default is ... or default is None else default
+    return typer.Option(default, *decls, help=help_text(spec, tp, shown), show_default=False,
+                        callback=option_check(lambda name, value: spec.check(name, value, tp)))
 
 
 def output_folder():

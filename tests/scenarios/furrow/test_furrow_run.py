@@ -1,6 +1,7 @@
 """The furrow job end to end: run directory, bad input, checkpoint and resume."""
 
 import json
+import re
 import os
 import signal
 import subprocess
@@ -71,6 +72,45 @@ def test_run_directory_is_complete_and_round_trips(coarse_run):
     assert not (res.path / "checkpoint").exists()
 
 
+def test_the_fits_in_summary_json_are_determined_or_null_with_a_reason(coarse_run):
+    """The fig2-plane run of a few steps: every fitted value in summary.json is either null, its fit
+    saying why, or a number larger than its uncertainty (never 774.6 +- 140780)."""
+    fits = json.loads((coarse_run.path / "summary.json").read_text())["fits"]
+    assert {"curvature", "similarity"} <= set(fits)
+    for name, fit in fits.items():
+        for key, value in fit.items():
+            err = fit.get(f"{key}_err")
+            if value is None and f"{key}_err" in fit:
+                reason = fit.get("reason_fixed_exponent" if key.endswith("_fixed_exponent") else "reason")
+                assert isinstance(reason, str) and reason, (name, key)
+            elif isinstance(err, float):
+                assert abs(err) < abs(value), (name, key, value, err)
+    c = fits["curvature"]
+    assert c["exponent"] is None or c["exponent_err"] < c["exponent"]
+
+
+def test_a_run_that_cannot_progress_stops_with_the_reason(tmp_path, monkeypatch):
+    """Newton fails from step 4 on at every step size: the run halves the step down to --min-step and
+    stops there, saying so in summary.json, with the three steps it made."""
+    from crease.errors import ConvergenceError
+    from crease.scenarios.furrow import branch
+
+    real = branch.FurrowBranch.solve
+
+    def solve(self, step):
+        if step > 3:
+            raise ConvergenceError("Newton did not converge")
+        return real(self, step)
+
+    monkeypatch.setattr(branch.FurrowBranch, "solve", solve)
+    res = run_furrow(FurrowConfig.from_preset("fig2-plane", **COARSE), tmp_path / "run", progress=False)
+    summary = json.loads((res.path / "summary.json").read_text())
+    assert summary["stop_reason"] == "solver_failure" and summary["steps"] == 3
+    # the smallest step in the control's own units (d/ell here: --min-step scaled by dd/dV)
+    assert re.fullmatch(r"Newton did not converge \(step size below [0-9.e+-]+\)", summary["stop_message"])
+    assert read_dataset(res.path / "branch.nc").sizes["step"] == 4
+
+
 def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     """Prescribing the surface stretch next to the tip instead of d gives the same equilibria."""
     from scipy.interpolate import CubicSpline
@@ -97,6 +137,17 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     (["--final-volume", "0"], "--final-volume"),
     (["--tip-size", "0"], "--tip-size"),
     (["--control", "volume"], "--control"),
+    # a geometry the mesher cannot build is refused at once: R/ell outside [0.05, 50]
+    (["--radius", "1000"], "--radius must be between 0.05 and 50 gaps ell = 2.4 mm"),
+    (["--gap", "1e-6"], "--radius must be between 0.05 and 50 gaps ell = 1e-06 mm"),
+    # an option that would be ignored is refused
+    (["--control", "tip", "--inclusion", "contracting"], "--control must be deflection with --inclusion contracting"),
+    (["--max-step", "10"], "--max-step must be in (0, 1) (got 10.0)"),
+    (["--threads", "0"], "--threads must be an integer in [1, 256] (got 0)"),
+    (["--threads", "-1"], "--threads must be an integer in [1, 256] (got -1)"),
+    # click's own usage errors are one line too
+    (["--radius", "abc"], "error: Invalid value for '--radius'"),
+    (["--config", "x.toml"], "error: No such option: --config"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"
@@ -172,6 +223,8 @@ def test_fields_are_a_paraview_time_series_in_the_units_of_the_branch(coarse_run
     fields = coarse_run.path / "fields"
     listed = [d.get("file") for d in ET.parse(fields / "fields.pvd").getroot().iter("DataSet")]
     assert listed == sorted(p.name for p in fields.glob("*.vtu")) and len(listed) >= 2
+    # the units are stated, and they are those of branch.nc
+    assert "lengths in m, pressure in Pa, det_F dimensionless" in (fields / "fields.pvd").read_text()
     ds = coarse_run.branch
     for name in listed:
         m = meshio.read(fields / name)
