@@ -12,7 +12,7 @@ from typing import Callable
 
 import numpy as np
 
-from crease.plots.style import new_figure, panel_title, save
+from crease.plots.style import legend_below, new_figure, panel_title, save
 from crease.reproduce.laws import SP_WINDOW, Saved, fold_solution_at_T, furrow_end, opening_drift
 
 log = logging.getLogger(__name__)
@@ -54,13 +54,11 @@ def draw_collapse(ax, ds, sim: dict, *, profiles_ax=None) -> None:
     if a is not None:
         xi = np.linspace(-fa.XI_MAX, fa.XI_MAX, 401)
         ax.plot(xi, similarity_function(xi, a), "-", color=FIT, lw=1.2, label=f"Φ(ξ; a), a = {a:.3g}")
-        ax.legend(fontsize=7, loc="upper center", frameon=False)
     ax.set_xlabel("ξ = x κ^(3/4)  (ℓ = 1)")
     ax.set_ylabel("η = (y − y_tip) κ^(1/2)")
     if profiles_ax is not None:
         profiles_ax.set_xlabel("x / ℓ (from the axis)")
         profiles_ax.set_ylabel("(y − y_tip) / ℓ")
-        profiles_ax.legend(fontsize=6, ncol=2, frameon=False)
 
 
 def draw_opening(ax, sim: dict) -> None:
@@ -73,7 +71,6 @@ def draw_opening(ax, sim: dict) -> None:
     if drift:
         ax.set_title(f"drift {100 * drift['slope_per_decade']:.0f} ± {100 * drift['slope_err']:.0f} % of a per decade",
                      fontsize=8, loc="right")
-    ax.legend(fontsize=7, frameon=False)
 
 
 def draw_synthetic(ax, ds, fits: dict, truth: dict | None) -> None:
@@ -92,7 +89,6 @@ def draw_synthetic(ax, ds, fits: dict, truth: dict | None) -> None:
     ax.set_xlabel("d / ℓ")
     ax.set_ylabel("(κℓ)^(−1/2)")
     ax.text(0.03, 0.05, "SYNTHETIC images", transform=ax.transAxes, fontsize=8, color="0.3")
-    ax.legend(fontsize=7, frameon=False)
 
 
 def _block(ds):
@@ -113,7 +109,6 @@ def _power_law_panel(ax, x, y, fit: dict, lo: str, hi: str, *, letter: str, data
                   label=f"{letter} = {fit['exponent']:.4f} over {fit['decades']:.1f} decades")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=7, loc="lower right", frameon=False)
 
 
 def draw_cusp(ax, ds, fits: dict) -> None:
@@ -150,7 +145,6 @@ def draw_fold_tip(ax, ds) -> None:
     ax.set_ylim(0.8, 1.2)
     ax.set_xlabel("reference distance from T, R / X_C")
     ax.set_ylabel("computed / fold solution (SP)")
-    ax.legend(fontsize=5.5, ncol=2, frameon=False)
 
 
 def draw_pressure(ax, ds) -> None:
@@ -164,11 +158,11 @@ def draw_pressure(ax, ds) -> None:
     if "pressure_slope" in sp:
         rr = np.geomspace(r[ok].min(), r[ok].max(), 30)
         i = int(np.argmax(r[ok]))
-        ax.semilogx(rr, p[ok][i] - 1.5 * np.log(rr / r[ok][i]), "-", color=FIT, lw=1, label="−(3/2) μ ln r")
-        ax.set_title(f"slope {sp['pressure_slope']:.4f} μ (fit from {SP_WINDOW[0]:g} tip elements)", fontsize=8)
+        ax.semilogx(rr, p[ok][i] - 1.5 * np.log(rr / r[ok][i]), "-", color=FIT, lw=1,
+                    label=f"−(3/2) μ ln r; fitted slope {sp['pressure_slope']:.4f} μ "
+                          f"(from {SP_WINDOW[0]:g} tip elements)")
     ax.set_xlabel("deformed distance from T, r / H")
     ax.set_ylabel("solid pressure p / μ")
-    ax.legend(fontsize=7, frameon=False)
 
 
 def draw_fold_length(ax, ds, fits: dict) -> None:
@@ -185,7 +179,6 @@ def draw_fold_length(ax, ds, fits: dict) -> None:
         ax.axvline(fl["stretch_0"], color="0.5", ls=":", lw=0.8)
     ax.set_xlabel("compression λ")
     ax.set_ylabel("fold length L / H")
-    ax.legend(fontsize=7, frameon=False)
 
 
 def draw_cycle_fold(ax, ds, summary: dict) -> None:
@@ -212,7 +205,6 @@ def draw_cycle_fold(ax, ds, summary: dict) -> None:
         ax.set_xlim(0.6 * d_b, 1.05 * np.nanmax(d))
     ax.set_xlabel("deflection d / ℓ")
     ax.set_ylabel("fold length L / ℓ")
-    ax.legend(fontsize=6, frameon=False)
 
 
 def draw_furrow_end(ax_v, ax_law, ds, fits: dict) -> None:
@@ -231,7 +223,6 @@ def draw_furrow_end(ax_v, ax_law, ds, fits: dict) -> None:
                      label=f"minimum of V: κℓ = {end['kappa_ell']:.3g}")
     ax_v.set_xlabel("tip curvature κℓ")
     ax_v.set_ylabel("V / V0")
-    ax_v.legend(fontsize=7, frameon=False)
     lam = ds["tip_stretch"].values
     ax_law.plot(lam[ok & ~past], k[ok & ~past] ** -0.5, "o", ms=3, color=FURROW)
     ax_law.plot(lam[ok & past], k[ok & past] ** -0.5, "o", ms=3, mfc="none", color=FURROW)
@@ -244,7 +235,6 @@ def draw_furrow_end(ax_v, ax_law, ds, fits: dict) -> None:
     ax_law.set_ylim(0, 1.2)  # the sharp furrow, kappa ell > 0.7
     ax_law.set_xlabel("surface stretch at the tip λ_tip")
     ax_law.set_ylabel("(κℓ)^(−1/2)")
-    ax_law.legend(fontsize=7, frameon=False)
 
 
 def draw_maxwell(ax, ds, transition: dict | None = None) -> None:
@@ -271,7 +261,6 @@ def draw_maxwell(ax, ds, transition: dict | None = None) -> None:
         ax.axvline(v0, color="0.4", ls="-.", lw=0.8, label=f"the fold vanishes (d0): V/V0 = {v0:.4f}")
     ax.set_xlabel("V / V0")
     ax.set_ylabel("energy difference / (μ ℓ²)")
-    ax.legend(fontsize=7, frameon=False)
 
 
 def draw_fold_law(ax_d, ax_v, ds, fits: dict) -> None:
@@ -289,7 +278,6 @@ def draw_fold_law(ax_d, ax_v, ds, fits: dict) -> None:
         ax_d.loglog(uu, fold["c"] * np.sqrt(uu), "-", color=FIT, lw=1, label="slope 1/2 (eq. 2)")
         ax_d.set_xlabel(f"(d − d0)/ℓ, d0/ℓ = {fold['d0']:.4f} (fit with β = 1/2)")
         ax_d.set_ylabel("fold length L / ℓ")
-        ax_d.legend(fontsize=7, frameon=False)
     else:
         _say_missing(ax_d, fold.get("reason") or "no fold-length fit")
     law = fold.get("volume_law") or {}
@@ -306,7 +294,6 @@ def draw_fold_law(ax_d, ax_v, ds, fits: dict) -> None:
     ax_v.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
     ax_v.set_xlabel("L² / ℓ²")
     ax_v.set_ylabel("V / V0")
-    ax_v.legend(fontsize=7, frameon=False)
 
 
 def draw_theory(ax_z, ax_phi, saved: Saved) -> None:
@@ -327,8 +314,6 @@ def draw_theory(ax_z, ax_phi, saved: Saved) -> None:
         ax_z.axhline(j / 2, color="0.85", lw=0.6, zorder=0)
     ax_z.set_xlabel("stretch λ (paper's convention)")
     ax_z.set_ylabel("cusp exponent α")
-    if ax_z.get_legend_handles_labels()[0]:
-        ax_z.legend(fontsize=6, frameon=False, loc="upper right")
     xi = np.geomspace(1e-3, 1e4, 300)
     a = SIMILARITY_OPENING
     ax_phi.loglog(xi, similarity_function(xi, a), "-", color=CREASE, lw=2, label=f"Φ(ξ; a = {a:g})")
@@ -337,7 +322,6 @@ def draw_theory(ax_z, ax_phi, saved: Saved) -> None:
     ax_phi.set_ylim(1e-7, None)
     ax_phi.set_xlabel("|ξ|")
     ax_phi.set_ylabel("Φ")
-    ax_phi.legend(fontsize=7, frameon=False)
 
 
 # --- figures ---------------------------------------------------------------------------------------
@@ -345,6 +329,7 @@ def _figure(path: Path, size, shape, draw: Callable) -> Path:
     fig = new_figure(size)
     axes = np.atleast_1d(fig.subplots(*shape)).ravel()
     draw(axes)
+    legend_below(fig, ncols=3)
     return save(fig, path, formats=FORMATS)
 
 

@@ -281,3 +281,34 @@ def test_report_opens_in_a_headless_browser(quick_run, chromium):
     out, summary, _ = quick_run
     # with the stages' own theory figures and the paragraphs' figures
     check_in_browser(chromium, out / "report.html", len(summary["table"]), 10)
+
+
+@pytest.mark.slow
+def test_report_figures_are_lettered_with_the_legend_under_the_panels(quick_run, monkeypatch):
+    """Every figure the report draws itself: labelled, lettered panels, one legend under them that covers
+    no data (the cycle's Fig. 2 is ``crease.plots.cycle``'s, tested with the other scenario figures)."""
+    import importlib.util
+
+    from crease.reproduce import figures as rf
+
+    spec = importlib.util.spec_from_file_location("_figure_checks", Path(__file__).parents[2] / "plots" / "figure_checks.py")
+    checks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(checks)
+    out, summary, _ = quick_run
+    stages = {r["name"]: r for r in summary["stages"]}
+    built = {}
+
+    def keep(fig, path, formats):
+        built[Path(path).stem] = fig
+        return Path(path)
+
+    monkeypatch.setattr(rf, "save", keep)
+    copy = out.parent / "figures-check"
+    shutil.copytree(out, copy, dirs_exist_ok=True)
+    rf.write_figures(copy, stages)
+    assert {"headline", "fig3", "fig4", "theory", "finding-fold-law"} <= set(built)
+    for name, fig in built.items():
+        try:
+            checks.check_layout(fig)
+        except AssertionError as exc:
+            raise AssertionError(f"{name}: {exc}") from None
