@@ -73,7 +73,6 @@ def records_to_dataset(records: list[CycleRecord], cfg: CycleConfig) -> xr.Datas
     return ds
 
 
-#: a resumed crease must be rebuilt on the mesh it was solved on: the same DOF count, or the run restarts
 #: V/V0 at which the inclusion counts as drained: a furrow still stable there ends the run
 #: (``no_crease_before_drained``); below it the liquid is a thin film whose collapse the model does not follow
 DRAINED = 0.1
@@ -162,7 +161,7 @@ class CycleRun:
             c = ctl["crease"]
             crease = InclusionCrease(self.cfg.domain, c["xc"], FoldGrading(**c["grading"]), material=self.cfg.gel,
                                      wall_tension=self.cfg.wall_tension_nd)
-            if crease.ndof != c["ndof"]:
+            if crease.ndof != c["ndof"]:  # rebuilt on the mesh it was solved on, or the run restarts
                 raise ConvergenceError(f"the checkpointed crease (X_C = {c['xc']:g} ell) meshed to {crease.ndof} "
                                        f"DOFs, not {c['ndof']}: run again with --force", reason="resume")
             crease.vec[:] = res.state["vec"]
