@@ -59,6 +59,12 @@ class Spec:
                 and (self.lt is None or v < self.lt) and (self.le is None or v <= self.le))
 
 
+def need(cond: bool, option: str, allowed: str, value: Any) -> None:
+    """A one-line ``ConfigError`` naming ``--option`` and what it must be, unless ``cond``."""
+    if not cond:
+        raise ConfigError(f"--{option} must be {allowed} (got {value})")
+
+
 def param(default: Any, help: str, **spec: Any) -> Any:
     """A dataclass field declared with its ``Spec`` (help, unit, bounds gt/ge/lt/le, choices)."""
     return field(default=default, metadata={"spec": Spec(help=help, **spec)})

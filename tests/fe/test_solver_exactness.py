@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
-from crease.fe.materials import Gent, NeoHookean
+from crease.fe.kinematics import in_plane_gradient, invariants, out_of_plane_stretch
+from crease.fe.materials import CompressibleNeoHookean, Gent, MooneyRivlin, NeoHookean
 from crease.fe.energy import bulk_density
 from crease.scenarios.furrow.model import InclusionModel
 from crease.fe.newton import Newton
@@ -31,34 +32,61 @@ def _block(geometry, material=NeoHookean()):
 
 
 def _exact(geometry, lam, material):
-    """sigma = 2 W'(I1) F F^T - p I; the traction-free top (sigma_yy = 0) fixes p."""
+    """The homogeneous state (x = lam X, top traction-free) in closed form: (u_x, u_y, p, W per reference
+    volume). Plane strain: ``Material.plane_strain``; axisymmetric (incompressible): r = lam R,
+    z = Z / lam^2, sigma_zz = a lam^-4 + c lam^-8 - p = 0 fixes p (sigma = a b + c b^2 - p I)."""
     if geometry == "plane":
-        # x = lam X, y = Y / lam: isochoric; p = 2 W'(I1) / lam^2 (mu / lam^2 neo-Hookean)
-        i1 = lam**2 + lam**-2 + 1
-        return (lam - 1) * ngs.x, (1 / lam - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**2
-    # r = lam R, z = Z / lam^2 (radial = hoop = lam): isochoric, sigma_rr = sigma_tt; p = 2 W' / lam^4
-    i1 = 2 * lam**2 + lam**-4
-    return (lam - 1) * ngs.x, (1 / lam**2 - 1) * ngs.y, 2 * material.dW_dI1(i1) / lam**4
+        h = material.plane_strain(lam)
+        return (lam - 1) * ngs.x, (h.stretch_y - 1) * ngs.y, h.pressure, h.energy_density
+    i1, i2 = 2 * lam**2 + lam**-4, lam**4 + 2 * lam**-2
+    a, c, _ = material.stress_coefficients(i1, i2, 1.0, 0.0)
+    return (lam - 1) * ngs.x, (1 / lam**2 - 1) * ngs.y, a * lam**-4 + c * lam**-8, material.energy_density(i1, i2, 1.0)
 
 
-@pytest.mark.parametrize("geometry", ["plane", "axisym"])
+INCOMPRESSIBLE = [NeoHookean(), Gent(jm=3.0), MooneyRivlin(fraction=0.3)]
+CASES = ([("plane", m) for m in INCOMPRESSIBLE + [CompressibleNeoHookean(bulk_modulus=10.0),
+                                                  CompressibleNeoHookean(bulk_modulus=math.inf)]]
+         + [("axisym", m) for m in INCOMPRESSIBLE])
+
+
 @pytest.mark.parametrize("stretch", [0.7, 1.3])
-@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=3.0)], ids=["neo-hookean", "gent"])
+@pytest.mark.parametrize("geometry, material", CASES, ids=[f"{g}-{type(m).__name__}-{getattr(m, 'bulk_modulus', '')}"
+                                                          for g, m in CASES])
 def test_homogeneous_stretch_is_reproduced_to_round_off(geometry, stretch, material):
-    # Gent J_m = 3: at the axisymmetric stretch 0.7, I1 - 3 = 2.1 is 70 % of the way to locking, so the
-    # secant modulus 2 W'(I1) is 3.4 mu and the test sees the stiffening
+    """The FE state, its energy and its Cauchy stress are the closed form's, for every material.
+
+    Gent J_m = 3: at the axisymmetric stretch 0.7, I1 - 3 = 2.1 is 70 % of the way to locking, so the
+    secant modulus 2 W'(I1) is 3.4 mu and the test sees the stiffening; Mooney-Rivlin in axisymmetry
+    (I2 != I1) and the compressible solid (lambda_y != 1/lambda) see their own terms."""
     mesh, a, gf = _block(geometry, material)
     solver = Newton(a, gf)
     # ramp the boundary stretch; each increment of the Dirichlet data is lifted into the interior
     # (u_x extended affinely; u_y and p are left to Newton)
     for lam in np.linspace(1, stretch, 5)[1:]:
-        uxe, uye, pe = _exact(geometry, lam, material)
+        uxe, uye, pe, we = _exact(geometry, lam, material)
         gf.components[0].Set(uxe)
         solver.solve()
     err = lambda f, e: math.sqrt(ngs.Integrate((f - e) ** 2, mesh))  # noqa: E731
     assert err(gf.components[0], uxe) < 1e-11
     assert err(gf.components[1], uye) < 1e-11
     assert err(gf.components[2], pe) < 1e-10
+    # the whole-body energy: W times 2 (plane, both halves) or 2 pi int X dA = 1.4 pi (axisym)
+    volume = 2.0 if geometry == "plane" else 1.4 * math.pi
+    assert a.Energy(gf.vec) == pytest.approx(we * volume, rel=1e-11, abs=1e-13)
+    # sigma_xx (plane) = sigma_rr (axisym): the material's stress formula on the FE fields
+    ux, uy, p = gf.components
+    F = in_plane_gradient(ux, uy)
+    ca, cc, cs = material.stress_coefficients(*invariants(F, out_of_plane_stretch(geometry, ux)), p)
+    b = F * F.trans
+    sxx = (ca * b + cc * (b * b) - cs * ngs.Id(2))[0, 0]
+    if geometry == "plane":
+        exact_sxx = material.plane_strain(stretch).stress_xx
+    else:
+        # sigma_rr - sigma_zz = a (lam^2 - lam^-4) + c (lam^4 - lam^-8), sigma_zz = 0
+        i1, i2 = 2 * stretch**2 + stretch**-4, stretch**4 + 2 * stretch**-2
+        ea, ec, _ = material.stress_coefficients(i1, i2, 1.0, 0.0)
+        exact_sxx = ea * (stretch**2 - stretch**-4) + ec * (stretch**4 - stretch**-8)
+    assert ngs.Integrate(sxx, mesh) == pytest.approx(exact_sxx, rel=1e-10)
 
 
 def _small_inclusion_model(geometry, surface_tension=0.0):

@@ -1,9 +1,9 @@
-"""The incompressible body of every scenario: Taylor-Hood spaces, its state and its Lagrangian.
+"""The body of every scenario (incompressible, or nearly so in the mixed form): Taylor-Hood spaces, its state and its Lagrangian.
 
 Unknowns: the displacement (u_x, u_y) in P_k and the solid pressure p in P_{k-1} (Taylor-Hood, inf-sup
 stable; k = 2 by default), plus one global multiplier per constrained boundary quantity (an
 ``ngs.NumberSpace`` defined on that boundary only: a multiplier coupled to every element makes the
-factorisation 5-12x slower). The Lagrangian starts with the bulk term ``[W(I1) - p (J - 1)]``;
+factorisation 5-12x slower). The Lagrangian starts with the material's mixed bulk term (``W - p (J - 1)``);
 scenarios add their terms (surface tension, volume constraints). Residual and tangent are NGSolve's
 automatic derivatives of it (``Variation``).
 """
@@ -20,7 +20,7 @@ from crease.fe.newton import Newton, NewtonOptions
 
 
 class Body:
-    """Spaces, state and Lagrangian of one mesh of an incompressible solid.
+    """Spaces, state and Lagrangian of one mesh of a solid in the mixed (u, p) form.
 
     ``dirichlet_x`` / ``dirichlet_y``: boundary names (``"a|b"``) where u_x / u_y are prescribed;
     ``multipliers``: boundary names, one global scalar unknown each (components 3, 4, ... of the state).
@@ -94,9 +94,12 @@ class Body:
         return F, invariants(F, out_of_plane_stretch(self.geometry, ux))
 
     def det_F(self):
-        return self._invariants()[1][1]
+        return self._invariants()[1][2]
 
     def cauchy_stress(self):
-        """In-plane Cauchy stress sigma = 2 W'(I1) F F^T - p I (units of mu)."""
-        F, (i1, _) = self._invariants()
-        return 2.0 * self.material.dW_dI1(i1) * F * F.trans - self.solid_pressure * ngs.Id(2)
+        """In-plane Cauchy stress sigma = a b + c b^2 - s I, b = F F^T (the material's coefficients; units
+        of mu)."""
+        F, inv = self._invariants()
+        a, c, s = self.material.stress_coefficients(*inv, self.solid_pressure)
+        b = F * F.trans
+        return a * b + c * (b * b) - s * ngs.Id(2)

@@ -17,10 +17,11 @@ from crease.fe.materials import Material, mixed_energy_density
 
 
 def bulk_density(geometry: Geometry, material: Material, ux, uy, p):
-    """[W(I1) - p (J - 1)] times the whole-body weight: the incompressible solid, p the solid pressure."""
+    """The material's mixed density (e.g. W(I1, I2) - p (J - 1)) times the whole-body weight, p the solid
+    pressure."""
     F = in_plane_gradient(ux, uy)
-    i1, j = invariants(F, out_of_plane_stretch(geometry, ux))
-    return mixed_energy_density(material, i1, j, p) * measure_weight(geometry)
+    return mixed_energy_density(material, *invariants(F, out_of_plane_stretch(geometry, ux)), p) \
+        * measure_weight(geometry)
 
 
 def boundary_gradient(ux, uy):

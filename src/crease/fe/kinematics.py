@@ -29,10 +29,10 @@ def out_of_plane_stretch(geometry: Geometry, ux):
 
 
 def invariants(F, lam3):
-    """(I1, J) of the 3D deformation gradient diag(F, lambda_3)."""
-    i1 = ngs.InnerProduct(F, F) + lam3 * lam3
-    j = ngs.Det(F) * lam3
-    return i1, j
+    """(I1, I2, J) of the 3D deformation gradient diag(F, lambda_3): I2 = det(F)^2 + lambda_3^2 |F|^2."""
+    ff = ngs.InnerProduct(F, F)
+    det = ngs.Det(F)
+    return ff + lam3 * lam3, det * det + lam3 * lam3 * ff, det * lam3
 
 
 def measure_weight(geometry: Geometry):

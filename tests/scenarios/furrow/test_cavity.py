@@ -6,7 +6,7 @@ import pytest
 from crease.scenarios.furrow.branch import FurrowBranch
 from crease.scenarios.furrow.exact import cavity_pressure
 from crease.geometry.inclusion import InclusionDomain, inclusion_mesh
-from crease.fe.materials import Gent, NeoHookean
+from crease.fe.materials import Gent, MooneyRivlin, NeoHookean
 from crease.scenarios.furrow.model import InclusionModel
 
 
@@ -48,8 +48,21 @@ def _deflate_small_cavity(geometry, wall_tension=0.0, material=NeoHookean()):
     return model, seen
 
 
+def test_mooney_rivlin_cavity_law():
+    """Plane strain: I2 = I1, the neo-Hookean law for any C2 fraction. Spherical, with s = a/A:
+    P = -int_s^1 [C1 4 (l^3 + 1)/l^5 + C2 4 (l^3 + 1)/l^3] dl = C1 (5 - 4/s - s^-4) - C2 (2 - 4 s + 2 s^-2)."""
+    v = np.array([0.5, 0.8, 1.5])
+    mr = MooneyRivlin(fraction=0.4)
+    np.testing.assert_allclose(cavity_pressure(v, "plane", mr), cavity_pressure(v, "plane"), rtol=1e-10)
+    s = v ** (1 / 3)
+    exact = mr.c1 * (5 - 4 / s - s**-4) - mr.c2 * (2 - 4 * s + 2 * s**-2)
+    np.testing.assert_allclose(cavity_pressure(v, "axisym", mr), exact, rtol=1e-10)
+    assert not np.allclose(exact, cavity_pressure(v, "axisym"), rtol=1e-2)  # I2 matters in 3D
+
+
 @pytest.mark.parametrize("geometry", ["plane", "axisym"])
-@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=2.0)], ids=["neo-hookean", "gent"])
+@pytest.mark.parametrize("material", [NeoHookean(), Gent(jm=2.0), MooneyRivlin(fraction=0.4)],
+                         ids=["neo-hookean", "gent", "mooney-rivlin"])
 def test_small_deep_cavity_matches_infinite_medium(geometry, material):
     # R = ell / 20, centre 1 ell above the bottom: the walls and the free surface sit 20 radii away;
     # their influence scales as (R/distance)^2 ~ 3e-3 of the pressure, and is the error floor here.

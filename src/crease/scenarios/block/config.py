@@ -8,7 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from crease.errors import ConfigError
-from crease.params import Config, param
+from crease.fe.materials import MaterialChoice
+from crease.params import param
 
 # lambda_0 of the fold-length law L = c sqrt(H (lambda_0 - lambda)), the stretch at which the crease
 # vanishes (measured: 0.64742-0.64752 over L = 0.0025-0.043 H, docs/crease.md); the predictor of
@@ -17,7 +18,7 @@ VANISHING_STRETCH = 0.6474
 
 
 @dataclass(frozen=True, kw_only=True)
-class CreaseConfig(Config):
+class CreaseConfig(MaterialChoice):
     """Inputs of ``crease fold`` (lengths in units of H, the block size; stresses in mu).
 
     Exactly one of ``stretch``, ``fold_length`` or ``stretch_range`` (a sweep along the crease branch)
@@ -38,6 +39,7 @@ class CreaseConfig(Config):
                                 le=1, cli=False)
 
     def check(self) -> None:
+        self.check_material()
         given = [k for k in ("stretch", "fold_length", "stretch_range") if getattr(self, k) is not None]
         if len(given) > 1:
             raise ConfigError(f"give only one of --stretch, --fold-length, --stretch-range (got "

@@ -162,7 +162,7 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
     parameters = {"H": (H, "m", "block size (length unit of the computation)"),
                   "mu": (mu, "Pa", "shear modulus (stress unit of the computation)")}
     return io.branch_dataset(KIND, np.arange(len(records)), variables, parameters=parameters,
-                             attrs={"geometry": "plane"}, step_name="crease state of the sweep")
+                             attrs={"geometry": "plane", "material": cfg.material}, step_name="crease state of the sweep")
 
 
 def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False) -> dict:
@@ -191,12 +191,12 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
             targets = [("L", _fold_length, L, 1e-3 * L)]
         resumed = job.resume()
         if resumed is not None:
-            records, coarse = resumed.records, CreaseModel.from_arrays(resumed.state)
+            records, coarse = resumed.records, CreaseModel.from_arrays(resumed.state, material=config.solid)
             log.info("resuming the sweep after %d finished step(s)", len(records))
         else:
             records = []
             log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
-            coarse = solve_crease(SEED_REFERENCE_LENGTH, seed_stretch=config.seed_stretch)
+            coarse = solve_crease(SEED_REFERENCE_LENGTH, seed_stretch=config.seed_stretch, material=config.solid)
         model = None
         for k, (name, value, target, tol) in enumerate(targets[len(records):], start=len(records) + 1):
             log.info("step %d/%d: the crease at %s = %.5g", k, len(targets), name, target)
@@ -223,6 +223,7 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
             branch_figure(job.run.path)
         summary = {
             "kind": KIND,
+            "material": config.material_summary(),
             "stretch": float(last.stretch), "fold_length": float(last.fold_length),
             "energy_difference": float(last.energy_difference),
             "fits": fits,

@@ -45,7 +45,7 @@ from crease.fold.creased import CreasedBody, solved_on_a_mesh
 from crease.geometry.block import BlockDomain, block_mesh
 from crease.geometry.grading import FoldGrading, mesh_variants, quantized_length
 from crease.scenarios.block.config import VANISHING_STRETCH
-from crease.fe.materials import NeoHookean
+from crease.fe.materials import Material, NeoHookean
 
 log = logging.getLogger(__name__)
 
@@ -64,16 +64,17 @@ class _Stretch:
         self.model.stretch = float(value)
 
 
-def homogeneous_energy(stretch: float, area: float, mu: float = 1.0) -> float:
-    """Energy of the homogeneously compressed block, ``(mu/2)(lambda^2 + lambda^-2 - 2) * area``."""
-    return 0.5 * mu * (stretch**2 + stretch**-2 - 2.0) * area
+def homogeneous_energy(stretch: float, area: float, material: Material | None = None) -> float:
+    """Energy of the homogeneously compressed block, ``W(lambda) * area``; neo-Hookean
+    ``(mu/2)(lambda^2 + lambda^-2 - 2) * area``."""
+    return (material or NeoHookean()).plane_strain(stretch).energy_density * area
 
 
 class CreaseModel(CreasedBody):
     """Spaces, Lagrangian, contact surface and the two solvers for one mesh of the creased block."""
 
     def __init__(self, domain: BlockDomain, mesh_options: FoldGrading | None = None,
-                 material: NeoHookean | None = None, options: NewtonOptions | None = None,
+                 material: Material | None = None, options: NewtonOptions | None = None,
                  surface_tension: float = 0.0):
         self.domain = domain
         self.mesh_options = mesh_options or FoldGrading()
@@ -109,6 +110,7 @@ class CreaseModel(CreasedBody):
         self.newton = Newton(self.lagrangian, self.state, self.options)
         self.stretch = 1.0
         self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
+        self.rescaled_from: tuple[float, float] | None = None  # (X_C, lambda) of the crease rescaled to this
 
     # --- state -----------------------------------------------------------------------------------
     #: the reference height of the free surface (T is at (0, 0))
@@ -124,16 +126,17 @@ class CreaseModel(CreasedBody):
         self.vec[self.wall_bubbles] = 0.0
 
     def set_homogeneous(self, stretch: float) -> None:
-        """The uncreased state: x = lambda X, y = -D + (Y + D)/lambda (the bottom stays at y = -D),
-        p = mu / lambda^2 (zero top traction)."""
+        """The uncreased state: x = lambda X, y = -D + lambda_y (Y + D) (the bottom stays at y = -D), with
+        lambda_y and p from zero top traction (neo-Hookean: 1/lambda and mu / lambda^2)."""
+        h = self.material.plane_strain(stretch)
         ux, uy, p = self.state.components
         ux.Set((stretch - 1) * ngs.x)
-        uy.Set((1 / stretch - 1) * (ngs.y + self.domain.depth))
-        p.Set(self.material.mu / stretch**2)
+        uy.Set((h.stretch_y - 1) * (ngs.y + self.domain.depth))
+        p.Set(h.pressure)
         self.set_stretch(stretch)
 
     def energy_difference(self) -> float:
-        return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material.mu)
+        return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material)
 
     # --- saving and restoring a solved state (checkpoints) -----------------------------------------
     def state_arrays(self) -> dict[str, np.ndarray]:
@@ -190,7 +193,7 @@ class CreaseModel(CreasedBody):
         xc = self.domain.fold_reference_length
         # u_y of T: the homogeneous top, lowered by X_C/sqrt2 (the fold solution's T for a fold of X_C)
         self._push_fold_onto_axis(
-            self.domain.depth * (1.0 / stretch - 1.0) - xc / math.sqrt(2.0), steps,
+            self.domain.depth * (self.material.plane_strain(stretch).stretch_y - 1.0) - xc / math.sqrt(2.0), steps,
             progress=lambda k, n: log.info("seed: the fold surface %d/%d of the way onto the symmetry line "
                                            "(lambda = %.3f, %d DOFs)", k, n, stretch, self.ndof))
         fx = self._fold_fixed()
@@ -311,7 +314,7 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
     ``stretch`` (default: the old one).
 
     The old state is split into the homogeneous compression about the bottom on the axis,
-    ``H(X) = (lambda X, -D + (Y + D)/lambda)``, and the crease's own field ``delta = x - H(X)``. The new
+    ``H(X) = (lambda X, -D + lambda_y (Y + D))`` (``Material.plane_strain``), and the crease's own field ``delta = x - H(X)``. The new
     state is ``H_new(X) + w s delta_old(X/s) + (1 - w) s delta_old(X)``:
 
     * near T (``|X| < R1``, ``w = 1``) the similarity map: the fold and the cusp are scale-free;
@@ -320,14 +323,14 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
       the wall and bottom conditions (the similarity map alone does not: it moved the bottom by
       ``(1 - s) D (1/lambda - 1)`` and left a kink at ``Y = -sD`` that the first Newton steps had to
       remove, exciting the soft surface modes next to C);
-    * a smooth window between. The pressure is carried the same way, about ``mu / lambda^2``.
+    * a smooth window between. The pressure is carried the same way, about the homogeneous one.
     For ``s = 1`` at the old stretch this is the interpolation of the old state.
     """
     s = float(scale)
     d = old.domain
     lam_o = old.stretch
     lam_n = lam_o if stretch is None else float(stretch)
-    mu = old.material.mu
+    h_o, h_n = old.material.plane_strain(lam_o), new.material.plane_strain(lam_n)
     xc = max(d.fold_reference_length, new.domain.fold_reference_length)
     r2 = min(0.25, 0.45 * min(s, 1.0) * min(d.half_width, d.depth))
     r1 = min(3.0 * xc, 0.5 * r2)
@@ -338,8 +341,8 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
         Qc = np.column_stack([np.clip(Q[:, 0], 0.0, d.half_width), np.clip(Q[:, 1], -d.depth, 0.0)])
         mp = old.mesh(Qc[:, 0], Qc[:, 1])
         dx = np.array(ux_o(mp)).ravel() + Qc[:, 0] * (1.0 - lam_o)
-        dy = np.array(uy_o(mp)).ravel() + (Qc[:, 1] + d.depth) * (1.0 - 1.0 / lam_o)
-        return dx, dy, np.array(p_o(mp)).ravel() - mu / lam_o**2
+        dy = np.array(uy_o(mp)).ravel() + (Qc[:, 1] + d.depth) * (1.0 - h_o.stretch_y)
+        return dx, dy, np.array(p_o(mp)).ravel() - h_o.pressure
 
     def phi(P):
         rad = np.hypot(P[:, 0], P[:, 1])
@@ -350,8 +353,8 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
         dy = s * (w * near[1] + (1.0 - w) * far[1])
         dp = w * near[2] + (1.0 - w) * s * far[2]  # stresses: scale-free near T, ~ L/r far away
         ux = dx + P[:, 0] * (lam_n - 1.0)
-        uy = dy + (P[:, 1] + new.domain.depth) * (1.0 / lam_n - 1.0)
-        return ux, uy, dp + mu / lam_n**2
+        uy = dy + (P[:, 1] + new.domain.depth) * (h_n.stretch_y - 1.0)
+        return ux, uy, dp + h_n.pressure
 
     vec = new.vec
     verts, vdofs, ev, mids, edofs = _node_points(new.vx, new.mesh)
@@ -395,12 +398,13 @@ REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh (1e4 at once fa
 
 
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
-                 seed_stretch: float = 0.75) -> CreaseModel:
+                 seed_stretch: float = 0.75, material: Material | None = None) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
     to ``cusp_size`` and ``tip_size``."""
     model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
+                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)),
+                        material)
     model.seed(seed_stretch, steps=SEED_STEPS)
     model.solve_equilibrium(first_step=FOLLOW_STEP, fine_step=FINE_FOLLOW_STEP)
     return refine_crease(model, cusp_size, tip_size)
@@ -448,18 +452,32 @@ def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_rat
     return model
 
 
-def stretch_predictor(stretch: float, scale: float) -> float:
+def stretch_predictor(stretch: float, scale: float, vanishing_stretch: float = VANISHING_STRETCH) -> float:
     """lambda of the crease rescaled by ``scale`` in X_C, by the fold-length law:
     ``lambda_0 - lambda ~ L^2 ~ X_C^2``."""
-    return VANISHING_STRETCH - (VANISHING_STRETCH - stretch) * scale**2
+    return vanishing_stretch - (vanishing_stretch - stretch) * scale**2
+
+
+def branch_vanishing_stretch(model: CreaseModel) -> float:
+    """lambda_0 of the fold-length law through this crease and the one it was rescaled from (another
+    material's lambda_0 is not the neo-Hookean ``VANISHING_STRETCH``); that value before a rescaling."""
+    if model.rescaled_from is None:
+        return VANISHING_STRETCH
+    x0, lam0 = model.rescaled_from
+    x1, lam1 = model.domain.fold_reference_length, model.stretch
+    if abs(x1 - x0) < 0.05 * max(x0, x1):
+        return VANISHING_STRETCH
+    return (lam1 * x0**2 - lam0 * x1**2) / (x0**2 - x1**2)
 
 
 def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
     xc = quantized_length(xc)
     s = xc / model.domain.fold_reference_length
     try:
-        return model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,
-                                stretch_guess=stretch_predictor(model.stretch, s))
+        new = model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,
+                               stretch_guess=stretch_predictor(model.stretch, s, branch_vanishing_stretch(model)))
+        new.rescaled_from = (model.domain.fold_reference_length, model.stretch)
+        return new
     except ConvergenceError:
         if depth == 0:
             raise

@@ -11,9 +11,9 @@ from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from crease.errors import ConfigError
-from crease.params import Config, param
+from crease.params import need, param
 from crease.geometry.inclusion import InclusionDomain
-from crease.fe.materials import Material, make_material
+from crease.fe.materials import Material, MaterialChoice
 
 PRESETS: dict[str, dict[str, Any]] = {
     # Paper Fig. 2: axisymmetric cavity, mu = 1 kPa, R = 2.1 mm, ell = 2.4 mm.
@@ -31,15 +31,12 @@ PRESETS: dict[str, dict[str, Any]] = {
 
 
 @dataclass(frozen=True, kw_only=True)
-class InclusionSample(Config):
+class InclusionSample(MaterialChoice):
     """The gel slab over a liquid inclusion, in laboratory units: what every inclusion scenario
     (``crease furrow``, ``crease cycle``) declares alike, its rules and its values in units of ell, mu."""
 
     geometry: str = param("axisym", "plane strain (2D experiment) or axisymmetric (3D)",
                           choices=("plane", "axisym"))
-    material: str = param("neo-hookean", "the gel: neo-hookean (the paper) or gent (strain-stiffening)",
-                          choices=("neo-hookean", "gent"))
-    gent_jm: float | None = param(None, "Gent locking value J_m of I1 - 3 (with --material gent)", gt=0)
     radius: float = param(2.1, "inclusion radius R", unit="mm", gt=0)
     gap: float = param(2.4, "gap ell between the inclusion top and the free surface", unit="mm", gt=0)
     modulus: float = param(1000.0, "shear modulus mu", unit="Pa", gt=0)
@@ -52,10 +49,7 @@ class InclusionSample(Config):
 
     def check_sample(self) -> None:
         """The rules between the sample's fields (one-line ``ConfigError``)."""
-        if self.material == "gent":
-            need(self.gent_jm is not None, "gent-jm", "> 0 for the Gent material (--material gent)", self.gent_jm)
-        else:
-            need(self.gent_jm is None, "gent-jm", "unset unless --material gent", self.gent_jm)
+        self.check_material()
         # the mesh is built in units of ell: keep the domain within what netgen grades in seconds
         need(0.05 <= self.radius / self.gap <= 50, "radius", f"between 0.05 and 50 gaps ell = {self.gap:g} mm "
              "(R/ell; the paper: 0.4-6)", self.radius)
@@ -82,7 +76,7 @@ class InclusionSample(Config):
     @property
     def gel(self) -> "Material":
         """The strain energy, in units of mu."""
-        return make_material(self.material, mu=1.0, jm=self.gent_jm)
+        return self.solid
 
     @property
     def wall_tension_nd(self) -> float:
@@ -93,12 +87,6 @@ class InclusionSample(Config):
     def surface_tension_nd(self) -> float:
         """gamma / (mu ell): the elastocapillary length in units of ell."""
         return self.surface_tension / (self.modulus * self.ell)
-
-
-def need(cond: bool, option: str, allowed: str, value: Any) -> None:
-    """A one-line ``ConfigError`` naming ``--option`` and what it must be, unless ``cond``."""
-    if not cond:
-        raise ConfigError(f"--{option} must be {allowed} (got {value})")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -64,11 +64,10 @@ class LayerModel:
         lam3 = ngs.CF(1.0) if base == "plane" else lam
         lam_n = 1.0 / (lam * lam3)
         i1_0 = lam * lam + lam_n * lam_n + lam3 * lam3
-        p0 = 2.0 * material.dW_dI1(i1_0) * lam_n * lam_n
+        p0 = 2.0 * material.dW_dI1(i1_0, i1_0, 1.0) * lam_n * lam_n
 
         def density(F, p):
-            i1, j = invariants(F, lam3)
-            return mixed_energy_density(material, i1, j, p)
+            return mixed_energy_density(material, *invariants(F, lam3), p)
 
         va = ngs.H1(self.mesh, order=order, dirichlet="base")
         vb = ngs.H1(self.mesh, order=order, dirichlet="base")
