@@ -20,6 +20,14 @@ CREASE = [sys.executable, "-m", "crease"]
     # no equilibrium crease exists above the stretch lambda_0 = 0.6474 at which it vanishes
     (["--stretch", "0.66"], "lambda_0"),
     (["--stretch-range", "0.63", "0.65", "3"], "lambda_0"),
+    # each material's parameter with it, and only with it, in its range
+    (["--material", "rubber"], "--material"),
+    (["--material", "compressible-neo-hookean"], "--bulk-modulus"),
+    (["--material", "compressible-neo-hookean", "--bulk-modulus", "0.5"], "--bulk-modulus"),
+    (["--bulk-modulus", "10"], "--bulk-modulus"),
+    (["--material", "mooney-rivlin", "--mooney-fraction", "1"], "--mooney-fraction"),
+    (["--mooney-fraction", "0.2"], "--mooney-fraction"),
+    (["--material", "gent"], "--gent-jm"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"

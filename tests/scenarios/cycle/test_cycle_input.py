@@ -20,6 +20,8 @@ CREASE = [sys.executable, "-m", "crease"]
     (["--final-volume", "1.2"], "--final-volume"),
     (["--crease-layer-size", "0"], "--crease-layer-size"),
     (["--material", "gent"], "--gent-jm"),
+    (["--material", "compressible-neo-hookean", "--bulk-modulus", "0.5"], "--bulk-modulus"),
+    (["--mooney-fraction", "0.2"], "--mooney-fraction"),
     (["--threads", "0"], "--threads"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):

@@ -97,6 +97,8 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     (["--final-volume", "0"], "--final-volume"),
     (["--tip-size", "0"], "--tip-size"),
     (["--control", "volume"], "--control"),
+    (["--material", "compressible-neo-hookean"], "--bulk-modulus"),
+    (["--material", "mooney-rivlin", "--mooney-fraction", "-0.1"], "--mooney-fraction"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"
