@@ -269,9 +269,11 @@ class CreaseModel(CreasedBody):
         return float(tv[self.cusp_vertex])
 
     def carried_to(self, domain: BlockDomain | None = None, mesh_options: FoldGrading | None = None,
-                   *, scale: float = 1.0, stretch_guess: float | None = None) -> "CreaseModel":
-        """A model on a new mesh (finer at C, or for another fold length) whose state is this one carried
-        over by the similarity map (``transfer_state``) and solved again for ``K = 0``.
+                   *, scale: float = 1.0, stretch_guess: float | None = None,
+                   material: Material | None = None) -> "CreaseModel":
+        """A model on a new mesh (finer at C, or for another fold length), or of another ``material``,
+        whose state is this one carried over by the similarity map (``transfer_state``) and solved again
+        for ``K = 0``.
 
         With ``stretch_guess`` the carried state is also compressed homogeneously to that stretch
         (``transfer_state``). Why: at the old lambda a smaller crease has K != 0, and the singular
@@ -281,9 +283,10 @@ class CreaseModel(CreasedBody):
         converges in 4 iterations."""
         domain = domain or self.domain
         mesh_options = mesh_options or self.mesh_options
+        material = material or self.material
 
         def build(variant):
-            new = CreaseModel(domain, variant, self.material, self.options)
+            new = CreaseModel(domain, variant, material, self.options)
             transfer_state(self, new, scale, stretch=stretch_guess)
             # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever
             # the guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
@@ -401,12 +404,19 @@ def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP
                  seed_stretch: float = 0.75, material: Material | None = None) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
-    to ``cusp_size`` and ``tip_size``."""
+    to ``cusp_size`` and ``tip_size``.
+
+    Every material is seeded as the neo-Hookean solid and carried to its own energy at K = 0 on the
+    coarse mesh (one bordered solve, 1-2 s). Why: seeded directly, Mooney-Rivlin (C2 fraction 0.2) and
+    the compressible solid at K = inf stall in the first step of the push onto the symmetry line
+    (merit 1e-7 and 1e-2), where the elements at T are distorted most."""
     model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)),
-                        material)
+                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch, steps=SEED_STEPS)
     model.solve_equilibrium(first_step=FOLLOW_STEP, fine_step=FINE_FOLLOW_STEP)
+    if material is not None and material != model.material:
+        log.info("carrying the crease to %s", material)
+        model = model.carried_to(material=material)
     return refine_crease(model, cusp_size, tip_size)
 
 
