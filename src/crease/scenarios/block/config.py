@@ -48,7 +48,8 @@ class CreaseConfig(MaterialChoice):
         def no_crease(v, name):
             if v >= VANISHING_STRETCH:
                 raise ConfigError(f"{name}: no equilibrium crease at lambda >= {VANISHING_STRETCH} (the crease "
-                                  f"vanishes at lambda_0 = {VANISHING_STRETCH}; got {v})")
+                                  f"vanishes at lambda_0 = {VANISHING_STRETCH}, a compressible solid's below it; "
+                                  f"got {v})")
 
         if self.stretch is not None:
             no_crease(self.stretch, "--stretch")
