@@ -23,6 +23,14 @@ CREASE = [sys.executable, "-m", "crease"]
     (["--threads", "0"], "--threads must be an integer in [1, 256] (got 0)"),
     (["--threads", "-1"], "--threads must be an integer in [1, 256] (got -1)"),
     (["--stretch", "x"], "error: Invalid value for '--stretch'"),
+    # each material's parameter with it, and only with it, in its range
+    (["--material", "rubber"], "--material"),
+    (["--material", "compressible-neo-hookean"], "--bulk-modulus"),
+    (["--material", "compressible-neo-hookean", "--bulk-modulus", "0.5"], "--bulk-modulus"),
+    (["--bulk-modulus", "10"], "--bulk-modulus"),
+    (["--material", "mooney-rivlin", "--mooney-fraction", "1"], "--mooney-fraction"),
+    (["--mooney-fraction", "0.2"], "--mooney-fraction"),
+    (["--material", "gent"], "--gent-jm"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"

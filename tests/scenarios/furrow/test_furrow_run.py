@@ -148,6 +148,8 @@ def test_tip_control_follows_the_same_branch(coarse_run, tmp_path):
     # click's own usage errors are one line too
     (["--radius", "abc"], "error: Invalid value for '--radius'"),
     (["--config", "x.toml"], "error: No such option: --config"),
+    (["--material", "compressible-neo-hookean"], "--bulk-modulus"),
+    (["--material", "mooney-rivlin", "--mooney-fraction", "-0.1"], "--mooney-fraction"),
 ])
 def test_bad_input_is_one_line_error(tmp_path, args, name):
     out = tmp_path / "run"
