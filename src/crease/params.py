@@ -43,8 +43,10 @@ class Spec:
 
     @staticmethod
     def _num(v: float) -> str:
-        """``v`` short (``%g``), or in full where that would change it (2^63 - 1)."""
-        return f"{v:g}" if float(f"{v:g}") == v else str(v)
+        """``v`` short (``%g``); an integer in full where ``%g`` would round it (2^63 - 1)."""
+        if float(v).is_integer() and float(f"{v:g}") != v:
+            return str(int(v))
+        return f"{v:g}"
 
     def allowed(self) -> str:
         """The allowed values in words, e.g. 'in (0, 1]', '> 0 mm', 'one of plane, axisym'."""
