@@ -69,7 +69,10 @@ def run_point(scenario: str, config: dict[str, Any], out: str, threads: int) -> 
     """Run one point (a Dask task): its record, status ``done`` or ``failed`` with the one-line reason."""
     os.environ.setdefault("MPLBACKEND", "agg")
     # the fits' warnings are in each point's summary (their reasons); on a worker they would only clutter
-    logging.getLogger("crease").setLevel(logging.ERROR)
+    # (restored after: a point run in the caller's own process leaves its logging as it was)
+    logger = logging.getLogger("crease")
+    level = logger.level
+    logger.setLevel(logging.ERROR)
     t = time.perf_counter()
     try:
         cfg = config_class(scenario).from_dict(config)
@@ -77,6 +80,8 @@ def run_point(scenario: str, config: dict[str, Any], out: str, threads: int) -> 
         record = {"status": "done", "stop_reason": summary.get("stop_reason")}
     except Exception as exc:  # noqa: BLE001 - any failure of a point is its record, the others go on
         record = {"status": "failed", "reason": one_line(exc)}
+    finally:
+        logger.setLevel(level)
     return record | {"wall_s": time.perf_counter() - t}
 
 
