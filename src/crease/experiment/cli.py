@@ -40,6 +40,12 @@ synth_app = typer.Typer(help="Make synthetic experiments (images with ground tru
 
 #: --down is checked by the library (in any letter case: "Down" is "down"), before any work
 _DOWN = typer.Option("down", "--down", help=params.help_text(images.DOWN, str, "down"), show_default=False)
+# the options every analysis command has
+_STRICT = typer.Option(False, help="Stop at the first bad frame instead of skipping it.")
+_FIGURES = typer.Option(True, help="Write figures/.")
+_PROGRESS = typer.Option(True, help="Show a progress bar.")
+_FORCE = typer.Option(False, "--force", help="Replace an analysis of another configuration (or repeat a "
+                      "finished one) in --out.")
 
 #: The synthetic experiments' physical parameters (lengths in ell).
 K = Spec("prefactor k of kappa ell = k ((d_c - d)/ell)^-2", gt=0, le=1e3)
@@ -110,11 +116,10 @@ def _analyze_shadowgraph(
     ell: Optional[float] = option(None, S.ELL_MM, "--ell"),
     geometry: str = option("plane", S.GEOMETRY, "--geometry", tp=str),
     workers: int = option(1, S.WORKERS, "--workers", tp=int),
-    strict: bool = typer.Option(False, help="Stop at the first bad frame instead of skipping it."),
-    figures: bool = typer.Option(True, help="Write figures/."),
-    progress: bool = typer.Option(True, help="Show a progress bar."),
-    force: bool = typer.Option(False, "--force", help="Replace an analysis of another configuration (or "
-                               "repeat a finished one) in --out."),
+    strict: bool = _STRICT,
+    figures: bool = _FIGURES,
+    progress: bool = _PROGRESS,
+    force: bool = _FORCE,
 ) -> None:
     from crease.experiment.sequence import analyse_shadowgraph
 
@@ -149,11 +154,10 @@ def _analyze_particles(
     geometry: str = option("plane", S.GEOMETRY, "--geometry", tp=str),
     shadowgraph: Optional[Path] = typer.Option(None, help="Analysed shadowgraph run of the same frames "
                                                "(its d, kappa and profiles go into the branch)."),
-    strict: bool = typer.Option(False, help="Stop at the first bad frame instead of skipping it."),
-    figures: bool = typer.Option(True, help="Write figures/."),
-    progress: bool = typer.Option(True, help="Show a progress bar."),
-    force: bool = typer.Option(False, "--force", help="Replace an analysis of another configuration (or "
-                               "repeat a finished one) in --out."),
+    strict: bool = _STRICT,
+    figures: bool = _FIGURES,
+    progress: bool = _PROGRESS,
+    force: bool = _FORCE,
 ) -> None:
     from crease.experiment.sequence import analyse_particles
 
