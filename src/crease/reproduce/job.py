@@ -162,8 +162,8 @@ def run_reproduce(config: ReproduceConfig | None = None, out: str | Path = "runs
     tell = progress or (lambda stage, status, text: log.info("%s: %s %s", stage, status, text))
     job = Job(KIND, cfg.resolved(), root, force=force)
     with job:
-        if job.status == "done":
-            return job.finished_summary()
+        if (summary := job.done()) is not None:
+            return summary
         # with two threads or more, the stages with a command (the cycle, the longest) run in their own
         # process on one core while the others share the rest
         background = {s.name: s for s in STAGES if s.command is not None and threads >= 2}

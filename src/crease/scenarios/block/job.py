@@ -176,9 +176,8 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
     t0 = time.perf_counter()
     job = Job.of(KIND, config, out, force=force, threads=threads)
     with job:
-        if job.status == "done":
-            log.info("%s holds this finished run (--force reruns it)", job.run.path)
-            return job.finished_summary()
+        if (summary := job.done()) is not None:
+            return summary
         # the branch is followed on the coarse mesh at C; each reported state is refined from there
         # each X_C is a new mesh: lambda* carries a remeshing noise of ~1e-5, so 1e-4 is its tolerance
         if config.stretch_range is not None:

@@ -342,8 +342,8 @@ def run_cycle(config: CycleConfig | None = None, out: str | Path = "runs/cycle",
     t_start = time.perf_counter()
     job = Job.of(KIND, cfg, out, force=force, threads=threads)
     with job:
-        if job.status == "done":
-            return job.finished_summary()
+        if (summary := job.done()) is not None:
+            return summary
         run = CycleRun(cfg, job, progress or (lambda text: log.info("%s", text)))
         resumed = job.resume()
         if resumed is not None:
