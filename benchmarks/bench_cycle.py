@@ -2,7 +2,7 @@
 
 The default loop (R/ell = 2, plane strain): the furrow to d_b, the seeded crease, the jump, the crease
 branch down and up, the refined crease at d_b and the return to the furrow, each phase timed by the run
-itself (``summary.json``'s ``timing``). Target: the whole loop in under 5 minutes on 2 cores. The
+itself (``summary.json``'s ``timing``). Target (issue 18): the whole loop in under 3 minutes on 2 cores. The
 physics: d_b, d0, the fold length at d_b, the cusp exponent of the refined crease.
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _child import child_main, measure  # noqa: E402
 
-TARGET_S = 300.0
+TARGET_S = 180.0
 
 
 def child(name: str, args: list[str]) -> dict:

@@ -1,9 +1,9 @@
 """Benchmark: ``crease reproduce --quick`` from an empty directory, in its own process, with the time of
 each stage (its ``summary.json``: ``stages[].wall_s``, the report's ``timing.report_s``).
 
-Target: under 10 minutes on 2 cores (600 s), aim 5. The benchmark fails if the run fails, a stage fails,
+Target (issue 18): under 5 minutes on 2 cores (300 s). The benchmark fails if the run fails, a stage fails,
 or the table has a row without a verdict; the time is recorded with the load average beside it (the
-machine may be shared), and ``target_met`` says whether it was under 600 s.
+machine may be shared), and ``target_met`` says whether it was under 300 s.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _child import run_process  # noqa: E402
 
-TARGET_S = 600.0
+TARGET_S = 300.0
 
 
 def run() -> dict:
