@@ -46,9 +46,9 @@ class CycleConfig(InclusionSample):
     min_fold_length: float = param(0.004, "re-inflate on the crease branch until L falls below this",
                                    unit="ell", gt=0, le=0.05)
     fold_step: float = param(0.2, "relative step of X_C along the crease branch", gt=0, le=0.5)
-    crease_layer_size: float = param(0.05, "crease meshes: element size in the layer under the surface near "
-                                     "the fold (the resolution of the crease's far field)", unit="X_C",
-                                     ge=0.01, le=0.2)
+    crease_layer_size: float = param(0.1, "crease meshes: element size in the layer under the surface near "
+                                     "the fold (the resolution of the crease's far field; the seed is pushed "
+                                     "onto the axis in one of 0.05 at most)", unit="X_C", ge=0.01, le=0.2)
     refined_size: float = param(1e-6, "element size at C and T of the refined crease at d_b (the cusp fit)",
                                 unit="X_C", ge=1e-9, le=1e-2)
 

@@ -243,7 +243,7 @@ class CycleRun:
         volume found by K = 0."""
         from crease.fold.creased import solved_on_a_mesh
         from crease.geometry.grading import mesh_variants
-        from crease.scenarios.furrow.crease import SEED_TIP, InclusionCrease
+        from crease.scenarios.furrow.crease import SEED_LAYER, SEED_TIP, InclusionCrease
 
         cfg, furrow = self.cfg, self.furrow
         i_seed = self.transition["seed_state"]
@@ -251,8 +251,9 @@ class CycleRun:
         furrow.v_target.Set(float(self.furrow_volumes[i_seed]))
 
         def seeded(grading):
-            coarse = replace(grading, tip_size=max(SEED_TIP, grading.tip_size))  # pushed on a coarser T
-            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, coarse, material=cfg.gel,
+            push = replace(grading, tip_size=max(SEED_TIP, grading.tip_size),  # coarser at T, finer in the layer
+                           layer_size=min(SEED_LAYER, grading.layer_size))
+            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, push, material=cfg.gel,
                                      wall_tension=cfg.wall_tension_nd)
             crease.seed_from(furrow)
             crease.solve_equilibrium()

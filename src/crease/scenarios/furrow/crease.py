@@ -34,10 +34,12 @@ log = logging.getLogger(__name__)
 #: element sizes at C and T (units of X_C) for seeding and following the crease branch
 COARSE_CUSP = 1e-2
 COARSE_TIP = 1e-3
-#: element size at T (units of X_C) of the mesh the seed is pushed onto the symmetry line on, before it
-#: is carried to its own grading: measured on the default cycle, 87 s on it and 5 s to carry it against
-#: 134-143 s on the grading at COARSE_TIP, the crease's volume the same to 1e-11
+#: the mesh the seed is pushed onto the symmetry line on, before it is carried to its own grading:
+#: element size at T and in the surface layer (units of X_C). Measured on the default cycle: 87 s at
+#: T = 1e-2 against 134-143 s at COARSE_TIP; 433 s in a layer of 0.1 against 90-130 s in one of 0.05 (the
+#: push of the fold fails and is halved more often); the crease's volume the same to 1e-11
 SEED_TIP = 1e-2
+SEED_LAYER = 0.05
 
 
 class InclusionCrease(CreasedBody):
