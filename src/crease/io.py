@@ -14,13 +14,15 @@ import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import tomli_w
-import xarray as xr
 
 from crease.errors import ConfigError, WriteError
+
+if TYPE_CHECKING:  # xarray (with pandas, 0.5 s) is imported where a dataset is made or read
+    import xarray as xr
 
 SUMMARY = "summary.json"
 CONFIG = "config.toml"
@@ -128,13 +130,22 @@ def write_dataset_atomic(path: Path, ds: xr.Dataset) -> None:
     """Write an xarray dataset to NetCDF4 (h5netcdf engine).
 
     The file is built in memory and written by Python: HDF5 writing a file itself crashes the process
-    (SIGSEGV) when the disk is full or a file-size limit is reached, instead of raising. It runs on
-    dask's synchronous scheduler: with a Dask client about (a study's, on its workers too) xarray would
-    take a distributed lock, which an in-memory file cannot have."""
-    import dask
+    (SIGSEGV) when the disk is full or a file-size limit is reached, instead of raising. It is written
+    through xarray's h5netcdf store with HDF5's lock given: ``Dataset.to_netcdf`` would first ask dask
+    for its scheduler (importing dask.distributed, 0.6 s), and with a Dask client about (a study's, on
+    its workers too) take a distributed lock, which an in-memory file cannot have."""
+    import io as _io
 
-    with dask.config.set(scheduler="synchronous"):
-        data = ds.to_netcdf(engine="h5netcdf")
+    from xarray.backends import H5NetCDFStore
+    from xarray.backends.locks import HDF5_LOCK
+
+    buf = _io.BytesIO()
+    store = H5NetCDFStore.open(buf, mode="w", lock=HDF5_LOCK)
+    try:
+        ds.dump_to_store(store)
+    finally:
+        store.close()
+    data = buf.getvalue()
     _atomic_write(Path(path), lambda p: p.write_bytes(data))
 
 
@@ -154,6 +165,8 @@ def branch_dataset(kind: str, steps, variables: dict[str, tuple], *, flags: dict
     (variable-length strings, ``units = "1"``); ``parameters``: ``{name: (value, units, long_name)}``
     global parameters, written as attributes ``name`` and ``name_units`` (and described in
     ``parameters_description``); ``attrs``: other global attributes."""
+    import xarray as xr
+
     import crease
 
     data: dict[str, Any] = {}
@@ -193,6 +206,8 @@ def branch_dataset(kind: str, steps, variables: dict[str, tuple], *, flags: dict
 
 def read_dataset(path: Path) -> xr.Dataset:
     """Read a NetCDF file fully into memory (the file is closed on return)."""
+    import xarray as xr
+
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
 

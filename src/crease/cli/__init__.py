@@ -18,8 +18,58 @@ from crease.cli.common import job_options, reporting
 from crease.errors import ConfigError
 from crease.experiment.cli_options import OneLineCommand, OneLineGroup
 
+#: the sub-command groups, loaded when asked for (their modules import scipy, xarray and matplotlib,
+#: which a simulation command does not need at its start): name -> (module, typer app)
+LAZY_GROUPS = {
+    "theory": ("crease.theory.cli", "app"),
+    "analyze": ("crease.experiment.cli", "analyze_app"),
+    "synth": ("crease.experiment.cli", "synth_app"),
+}
+
+
+def _lazy_group(name: str):
+    """The group ``name`` of ``LAZY_GROUPS``, as ``app.add_typer(sub, name=name)`` would have made it."""
+    module, attr = LAZY_GROUPS[name]
+    sub = getattr(importlib.import_module(module), attr)
+    return typer.main.get_group_from_info(
+        typer.models.TyperInfo(sub, name=name), pretty_exceptions_short=app.pretty_exceptions_short,
+        suggest_commands=app.suggest_commands, rich_markup_mode=app.rich_markup_mode)
+
+
+class _Commands(dict):
+    """The root group's commands: a group of ``LAZY_GROUPS`` is made the first time it is looked up."""
+
+    def __missing__(self, name: str):
+        if name not in LAZY_GROUPS:
+            raise KeyError(name)
+        self[name] = group = _lazy_group(name)
+        return group
+
+    def get(self, name: str, default=None):
+        try:
+            return self[name]
+        except KeyError:
+            return default
+
+    def __contains__(self, name) -> bool:
+        return dict.__contains__(self, name) or name in LAZY_GROUPS
+
+
+class RootGroup(OneLineGroup):
+    """The ``crease`` group: the simulation commands registered at import, the groups of
+    ``LAZY_GROUPS`` made from their modules the first time they are named (or listed, for --help)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.commands = _Commands(self.commands)
+
+    def list_commands(self, ctx) -> list[str]:
+        made = super().list_commands(ctx)
+        return [*made, *(n for n in LAZY_GROUPS if n not in made)]
+
+
 app = typer.Typer(help="Elastic creases and furrows (Karpitschka et al., PRL 2017).", no_args_is_help=True,
-                  cls=OneLineGroup)
+                  cls=RootGroup)
 
 
 def _version(value: bool) -> None:
@@ -101,28 +151,15 @@ def _register() -> None:
 
 _register()
 
-# (module, attribute, sub-command name)
-_SUBAPPS = [
-    ("crease.cli.furrow", "app", None),
-    ("crease.cli.fold", "app", None),
-    ("crease.cli.cycle", "app", None),
-    ("crease.cli.stability", "app", None),
-    ("crease.cli.reproduce", "app", None),
-    ("crease.cli.study", "app", None),
-    ("crease.theory.cli", "app", "theory"),
-    ("crease.experiment.cli", "analyze_app", "analyze"),
-    ("crease.experiment.cli", "synth_app", "synth"),
-]
+# the simulation commands (their groups: LAZY_GROUPS)
+_COMMANDS = ["crease.cli.furrow", "crease.cli.fold", "crease.cli.cycle", "crease.cli.stability",
+             "crease.cli.reproduce", "crease.cli.study"]
 
-for _module, _attr, _name in _SUBAPPS:
-    _sub = getattr(importlib.import_module(_module), _attr)
-    if _name is None:
-        for _cmd in _sub.registered_commands:
-            # click's usage errors (an unknown option, a value that is not a number) in one line too
-            _cmd.cls = OneLineCommand
-            app.registered_commands.append(_cmd)
-    else:
-        app.add_typer(_sub, name=_name)
+for _module in _COMMANDS:
+    for _cmd in importlib.import_module(_module).app.registered_commands:
+        # click's usage errors (an unknown option, a value that is not a number) in one line too
+        _cmd.cls = OneLineCommand
+        app.registered_commands.append(_cmd)
 
 
 def main() -> None:  # pragma: no cover

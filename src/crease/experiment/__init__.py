@@ -16,20 +16,27 @@ Command line: ``crease analyze shadowgraph|particles`` and ``crease synth shadow
 User guide: ``docs/experiment.md``.
 """
 
-from crease.experiment.images import ImageSequence, open_sequence
-from crease.experiment.particles import FoldMeasurement, ParticleOptions, measure_fold, track_particles
-from crease.experiment.shadowgraph import FrameResult, ShadowgraphOptions, analyse_frame, find_edge
-
 __all__ = [
     "FoldMeasurement", "FrameResult", "ImageSequence", "ParticleOptions", "ShadowgraphOptions",
     "analyse_frame", "analyse_particles", "analyse_shadowgraph", "find_edge", "measure_fold",
     "open_sequence", "track_particles",
 ]
 
+#: where each name lives: imported on first use (the modules import scipy; the command line imports
+#: this package for its shared options, and a simulation command needs none of them)
+_HOMES = {
+    "ImageSequence": "images", "open_sequence": "images",
+    "FoldMeasurement": "particles", "ParticleOptions": "particles", "measure_fold": "particles",
+    "track_particles": "particles",
+    "FrameResult": "shadowgraph", "ShadowgraphOptions": "shadowgraph", "analyse_frame": "shadowgraph",
+    "find_edge": "shadowgraph",
+    "analyse_shadowgraph": "sequence", "analyse_particles": "sequence", "overlay_figure": "sequence",
+}
+
 
 def __getattr__(name: str):
-    if name in ("analyse_shadowgraph", "analyse_particles", "overlay_figure"):
-        from crease.experiment import sequence
+    if name in _HOMES:
+        import importlib
 
-        return getattr(sequence, name)
+        return getattr(importlib.import_module(f"crease.experiment.{_HOMES[name]}"), name)
     raise AttributeError(name)

@@ -110,7 +110,6 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
             log.info("%s holds this finished run (--force reruns it)", job.run.path)
             return FurrowResult(path=job.run.path, branch=io.read_dataset(job.run.branch),
                                 summary=job.finished_summary(), config=cfg)
-        _preload()
         t = time.perf_counter()
         domain = cfg.domain
         mesh = inclusion_mesh(domain, tip_size=cfg.tip_size, surface_size=cfg.surface_size,
@@ -201,27 +200,6 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         }
         job.finish(summary)
     return FurrowResult(path=job.run.path, branch=ds, summary=summary, config=cfg)
-
-
-#: what the end of a run imports (xarray's netCDF writer imports dask and dask.distributed to ask for
-#: a scheduler: 1.2-2.5 s; matplotlib and the figures' module: about 1 s), imported beside the solve
-PRELOAD = ("dask.array", "dask.distributed", "h5netcdf", "crease.analysis.furrow", "crease.plots.furrow")
-
-
-def _preload() -> None:
-    """Import ``PRELOAD`` in a background thread, so that those imports overlap the continuation
-    instead of adding to the fits and figures at its end (the first import of each waits for it)."""
-    import importlib
-    import threading
-
-    def load():
-        for name in PRELOAD:
-            try:
-                importlib.import_module(name)
-            except Exception:  # an optional module (dask.distributed) missing: the end imports what it needs
-                pass
-
-    threading.Thread(target=load, name="crease-preload", daemon=True).start()
 
 
 def _state(model, branch) -> dict:
