@@ -338,6 +338,8 @@ class Newton:
             raise ConvergenceError(f"{where}residual is not finite at the initial guess", step=step)
         fallback_used = False
         it = 0
+        # the residual at the current iterate, as the merit's evaluation left it (None: evaluate it)
+        r_now = self._res.FV().NumPy().copy()
         while m > tol:
             if it >= opt.max_iterations:
                 if not math.isfinite(report.floor):
@@ -350,15 +352,18 @@ class Newton:
                     f"tolerance {tol:.3e}; {self._history_text(report)})", step=step)
             self._assemble()
             inv = self.factorise()
-            du, lin = self._solve_checked(inv, self.residual().copy())
+            rhs = r_now if r_now is not None else self.residual().copy()
+            du, lin = self._solve_checked(inv, rhs)
             if lin > LINEAR_RTOL:
                 self._switch_solver(f"linear residual {lin:.1e}")
                 inv = self.factorise()
-                du, lin = self._solve_checked(inv, self.residual().copy())
+                du, lin = self._solve_checked(inv, rhs)
             dlam = 0.0
             if border is not None:
                 du, dlam = self._bordered_step(inv, du, g, border)
             alpha, m_new, g_new = self._line_search(du, dlam, border, m, tol)
+            # the line search's last evaluation is at the iterate it accepted (or at a rejected one)
+            r_now = self._res.FV().NumPy().copy() if alpha is not None else None
             if alpha is None:
                 if not math.isfinite(report.floor):  # only needed here: one |K| |x| product
                     report.floor = self.roundoff_floor(border)
@@ -383,6 +388,7 @@ class Newton:
             log.debug("%snewton %d: merit %.3e, damping %g, linear residual %.1e", where, it, m, alpha, lin)
             if monitor is not None:
                 monitor(self.state)
+                r_now = None  # the monitor may evaluate anything
             if stalled and m > tol:  # a weak decrease: is the merit at the round-off floor already?
                 if not math.isfinite(report.floor):
                     report.floor = self.roundoff_floor(border)

@@ -60,6 +60,13 @@ class StabilityReport:
         return bool(self.eigenvalues[0] > 0)
 
 
+def element_vertices(mesh: ngs.Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """(vertex coordinates, (nv, dim); vertex numbers of each volume element, (ne, vertices per
+    element)) of a mesh of one element type."""
+    points = np.array([v.point for v in mesh.vertices])
+    return points, np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngs.VOL)], dtype=int)
+
+
 def _scipy(mat) -> sp.csc_matrix:
     rows, cols, vals = mat.COO()
     n = mat.height
@@ -157,10 +164,10 @@ class StabilityAnalysis:
         vx = space.components[0]
         self._vx_points = np.full((vx.ndof, 2), np.nan)
         mesh = model.mesh
-        for el in vx.Elements(ngs.VOL):
-            pts = np.array([mesh.vertices[vv.nr].point for vv in el.vertices])
-            for dof in el.dofs:
-                self._vx_points[dof] = pts.mean(axis=0)
+        points, vertices = element_vertices(mesh)
+        centers = points[vertices].mean(axis=1)
+        for el, center in zip(vx.Elements(ngs.VOL), centers):
+            self._vx_points[list(el.dofs)] = center
         for vtx in mesh.vertices:
             for dof in vx.GetDofNrs(vtx):
                 self._vx_points[dof] = vtx.point

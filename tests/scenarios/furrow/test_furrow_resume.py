@@ -78,10 +78,10 @@ def reference(tmp_path_factory):
     summary = json.loads((out / "summary.json").read_text())
     ds = read_dataset(out / "branch.nc")
     sizes = np.abs(np.diff(ds["volume_fraction"].values))
-    # the kill points below lie where they are meant to: steps 1-17 at the largest step (in d), the
-    # located wall instability in smaller ones
-    assert summary["stop_reason"] == "wall_instability" and summary["steps"] == 21, summary["steps"]
-    assert sizes[18:].max() < 0.2 * sizes[5], sizes
+    # the kill points below lie where they are meant to: steps 3-5 at the largest step (in d), 6-12 at
+    # the step of the approach to the wall instability, the located wall instability in smaller ones
+    assert summary["stop_reason"] == "wall_instability" and summary["steps"] == 16, summary["steps"]
+    assert sizes[2:5].min() > 1.5 * sizes[5:12].max() and sizes[12:].max() < 0.2 * sizes[5:12].min(), sizes
     return summary, ds
 
 
@@ -95,9 +95,10 @@ def _during_figures(out):
 
 @pytest.mark.parametrize("sig, when, name", [
     (signal.SIGKILL, _at_step(1), "right after step 1"),
-    (signal.SIGINT, _at_step(5), "inside the capped-step region"),
-    (signal.SIGTERM, _at_step(17), "where the step size changes"),
-    (signal.SIGKILL, _at_step(19), "after the step size has changed"),
+    (signal.SIGINT, _at_step(3), "inside the largest-step region"),
+    (signal.SIGKILL, _at_step(6), "inside the approach region"),
+    (signal.SIGTERM, _at_step(12), "where the step size changes"),
+    (signal.SIGKILL, _at_step(14), "after the step size has changed"),
     (signal.SIGTERM, _during_figures, "during the figures"),
 ], ids=lambda v: v if isinstance(v, str) else None)
 def test_a_killed_run_resumes_to_the_uninterrupted_one(tmp_path, reference, sig, when, name):

@@ -37,7 +37,7 @@ from crease.errors import ConvergenceError
 from crease.fe.continuation import Continuation, StepControl, StopInfo
 from crease.fe.energy import deformed_line_element
 from crease.fe.newton import Border, Newton, NewtonOptions
-from crease.fe.stability import StabilityAnalysis
+from crease.fe.stability import StabilityAnalysis, element_vertices
 from crease.scenarios.furrow.model import InclusionModel
 from crease.scenarios.furrow.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
 
@@ -77,6 +77,17 @@ TIP_MODE_MARGIN = 0.1
 #: MAX_SKIPPED steps in a row.
 STABILITY_KEEP = 0.5
 MAX_SKIPPED = 10
+#: Under volume or deflection control steps are whole numbers of APPROACH_STEP (in V/V0, scaled like
+#: ``max_step``; tip control takes the steps it is given, up to ``max_step``), and at most one once an
+#: event is within reach: a monitored quantity falling at its rate over the last step would reach its
+#: threshold (the wall's creasing stretch, MIN_DET_F, MIN_FOOT_DET_F, MIN_SURFACE_STRETCH, a zero
+#: eigenvalue) within the next step at the largest size and APPROACH_MARGIN beyond it. A run then
+#: passes through states of the run with ``max_step = APPROACH_STEP`` and approaches an event from the
+#: same state, in the same steps: past the wall's creasing threshold the branch is a mesh-scale
+#: bifurcation whose end depends on the steps (measured on ``fig2-plane``: steps of 0.045 in V/V0 there
+#: end the run at V/V0 = 0.713 instead of 0.738).
+APPROACH_STEP = 0.02
+APPROACH_MARGIN = 0.15
 #: creasing thresholds of a compressed free surface (Hong, Zhao & Suo 2009): plane strain stretch 0.65;
 #: equibiaxial (the spherical wall) lambda_3/lambda_1 = 2.4, i.e. lambda = 2.4^(-1/3) = 0.75. Below them
 #: the cavity wall creases at the scale of its elements.
@@ -167,14 +178,13 @@ class FurrowBranch:
         self.timing = {"stability": 0.0}
         self._l2 = ngs.L2(model.mesh, order=0)
         self._detf = ngs.GridFunction(self._l2)
-        self._centers = np.array([_element_center(model.mesh, el) for el in model.mesh.Elements(ngs.VOL)])
+        points, vertices = element_vertices(model.mesh)
+        self._centers = points[vertices].mean(axis=1)
         # The foot of the inclusion on the bonded bottom is a stress singularity: elements there are
         # distorted at every resolution, so they are monitored apart (``foot_min_det_F``).
         dom = model.domain
         foot = math.sqrt(max(dom.radius**2 - dom.center_height**2, 0.0))
-        near_foot = np.array([
-            min(math.hypot(p[0] - foot, p[1]) for p in (model.mesh.vertices[v.nr].point for v in el.vertices))
-            < FOOT_RADIUS * dom.radius for el in model.mesh.Elements(ngs.VOL)])
+        near_foot = np.hypot(points[:, 0] - foot, points[:, 1])[vertices].min(axis=1) < FOOT_RADIUS * dom.radius
         self._foot = near_foot if dom.center_height < dom.radius else np.zeros_like(near_foot)
         self._prev_vec: np.ndarray | None = None
         self._prev_vt = 0.0
@@ -192,6 +202,10 @@ class FurrowBranch:
         self._last_eigenvalues: list[float] = []
         self._landed: StepRecord | None = None  # the final state on V = final_volume, found by check()
         self._landing = False
+        # this step goes onto V = final_volume under volume control (``target``): the last of a
+        # bordered run whose next step would reach it
+        self._homing = False
+        self._approach = False  # an event is within reach: steps of at most APPROACH_STEP
         self._before: StepRecord | None = None  # the accepted step before the last
 
     # --- load ---------------------------------------------------------------------------------
@@ -385,7 +399,7 @@ class FurrowBranch:
                 return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
         elif rec.volume_fraction <= self.final_volume * (1 + 1e-12) or (
                 self.mode != "volume" and rec.volume_fraction <= self.final_volume + self.locate_tolerance):
-            if self.mode != "volume" and not self._landing:
+            if self.mode != "volume" and not self._landing and not self._homing:
                 self._land_from(rec, prev)
             return StopInfo("target_reached", f"V/V0 = {rec.volume_fraction:.4g} reached")
         return None
@@ -460,6 +474,8 @@ class FurrowBranch:
     def apply(self, target: float) -> None:
         if self.mode == "volume":
             self.set_load(target)
+        elif self._homing:
+            self.set_load(self.final_volume)
         elif self.mode in ("deflection", "tip"):
             self.border.target = -target  # u_y(tip) = -d, or u_x(X_1)/X_1 = -(1 - lambda_1)
         else:
@@ -475,7 +491,7 @@ class FurrowBranch:
             b.target = (target - self._s) + td * d1 / self._scale + tv * v1
 
     def solve(self, step: int):
-        if self.mode == "volume":
+        if self.mode == "volume" or self._homing:
             return self.solver.solve(step=step)
         return self.solver.solve(step=step, border=self.border)  # deflection or arclength
 
@@ -498,8 +514,26 @@ class FurrowBranch:
 
     def limits(self) -> tuple[float, float, float]:
         """(max_step, min_step, locate_tolerance) in the current control variable."""
-        k = 1.0 if self.mode in ("volume", "arclength") else self._scale
-        return self.max_step * k, self.min_step * k, self.locate_tolerance * k
+        k = self._control_scale()
+        largest = min(self.max_step, APPROACH_STEP) if self._approach else self.max_step
+        return largest * k, self.min_step * k, self.locate_tolerance * k
+
+    def _control_scale(self) -> float:
+        """The current control's change per unit V/V0 (by which the step limits are scaled)."""
+        return 1.0 if self.mode in ("volume", "arclength") else self._scale
+
+    def _within_reach(self, rec: StepRecord, prev: StepRecord) -> bool:
+        """Whether an event is within reach of ``rec`` (see ``APPROACH_STEP``)."""
+        if self.control_kind == "tip" or not self._last_step > 0:
+            return False
+        reach = (self.max_step + APPROACH_MARGIN) * self._control_scale()
+        monitors = [(rec.min_det_F, prev.min_det_F, MIN_DET_F),
+                    (rec.foot_min_det_F, prev.foot_min_det_F, MIN_FOOT_DET_F),
+                    (rec.wall_min_stretch, prev.wall_min_stretch, WALL_CREASE_STRETCH[self.model.geometry]),
+                    (rec.min_surface_stretch, prev.min_surface_stretch, MIN_SURFACE_STRETCH),
+                    (rec.min_eigenvalue, prev.min_eigenvalue, 0.0)]
+        return any(now - reach * max(before - now, 0.0) / self._last_step <= threshold
+                   for now, before, threshold in monitors if math.isfinite(now) and math.isfinite(before))
 
     # --- checkpoint ---------------------------------------------------------------------------
     def state(self) -> dict:
@@ -519,7 +553,7 @@ class FurrowBranch:
                 "path": list(self._path) if self._path is not None else None, "checks": self._checks,
                 "skipped": self._skipped, "last_eigenvalues": self._last_eigenvalues,
                 "before": _record_dict(self._before) if self._before is not None else None,
-                "solver": self.solver.inverse_name}
+                "solver": self.solver.inverse_name, "approach": self._approach}
 
     def state_arrays(self) -> dict[str, np.ndarray]:
         """The predictor's previous state vector and the last stability modes (the next eigenvalue
@@ -555,6 +589,7 @@ class FurrowBranch:
         self.stability.restore_modes({k[len("stability_"):]: v for k, v in arrays.items()
                                       if k.startswith("stability_")})
         self.solver.inverse_name = state.get("solver", self.solver.inverse_name)
+        self._approach = bool(state.get("approach", False))
         self.model.v_target.Set(state["v_target"])
         if self.mode in ("deflection", "tip", "arclength") and self.border is None:
             self._setup_border()
@@ -575,14 +610,16 @@ class FurrowBranch:
 
     @property
     def events(self) -> tuple[str, ...]:
-        located = self.mode != "volume" and self._landed is None
+        located = self.mode != "volume" and self._landed is None and not self._homing
         # the minimum of V located like any event: d_b to within the locate tolerance of the control
         minimum = ("volume_minimum",) if self.stop_at_volume_minimum else ()
         return EVENTS + minimum + (("target_reached",) if located else ())
 
     def target(self, current: float, size: float) -> float:
+        size = self._on_grid(size)
         if self.mode != "volume":
-            return current + size
+            home = self._homing_target(current, size)
+            return home if home is not None else current + size
         if self.inflating:
             return min(current + size, self.final_volume)
         return max(current - size, self.final_volume)
@@ -595,10 +632,16 @@ class FurrowBranch:
     def restore(self, snap) -> None:
         self.model.state.vec.data = snap[0]
         self.model.v_target.Set(snap[1])
+        self._homing = False
 
     def record(self, step: int, target: float, report) -> StepRecord:
         m = self.model
-        fraction = target if self.mode == "volume" else float(m.v_target.Get()) / m.reference_volume
+        if self.mode == "volume":
+            fraction = target
+        elif self._homing:
+            fraction = self.final_volume
+        else:
+            fraction = float(m.v_target.Get()) / m.reference_volume
         return self.observe(step, fraction, report.iterations)
 
     def located(self, stop: StopInfo) -> None:
@@ -651,7 +694,7 @@ class FurrowBranch:
                 # the step jumped over the zero crossing of the mode, which is unstable under
                 # volume control from here on: look again, where a tip mode's eigenvalue goes
                 rec.min_eigenvalue = self._lowest_eigenvalue(rec.kappa)
-        if stop is not None and stop.reason == "target_reached" and self.mode != "volume":
+        if stop is not None and stop.reason == "target_reached" and self.mode != "volume" and not self._homing:
             if self._landed is not None:
                 rec, self._landed = self._landed, None
                 rec.step = step
@@ -659,9 +702,11 @@ class FurrowBranch:
                 rec = self._land_on_volume(rec, step) or rec
         # beyond the minimum of V the furrow is unstable under volume control (the experiment)
         rec.past_volume_minimum = bool(self.limit_points)
+        self._homing = False
         return rec
 
     def advance(self, rec: StepRecord, prev: StepRecord) -> None:
+        self._approach = self._approach or self._within_reach(rec, prev)
         if self.mode == "volume" and self.control_kind in ("deflection", "tip", "arclength"):
             self._switch_to_bordered(prev, rec)
         elif self._slope0 is None and rec.d > prev.d:
@@ -715,6 +760,38 @@ class FurrowBranch:
             m.v_target.Set(vt)
             return None
         return self.observe(step, self.final_volume, rec.newton_iterations + report.iterations)
+
+    def _on_grid(self, size: float) -> float:
+        """The step taken for the step control's ``size``: at most APPROACH_STEP once an event is within
+        reach (``_approach``); before, a whole number of APPROACH_STEPs from that size up (scaled to the
+        control). The states of a run are then states of the run with ``max_step = APPROACH_STEP``, and
+        an event is approached from the same state, in the same steps, as that run approaches it."""
+        if self.control_kind == "tip":  # (the sharpening end, in the steps it is given)
+            return size
+        base = APPROACH_STEP * self._control_scale()
+        if self._approach:
+            size = self.steps.size = min(size, base)
+            return size
+        if size < base * (1 - 1e-9):
+            return size
+        return base * math.floor(size / base + 1e-9)
+
+    def _homing_target(self, current: float, size: float) -> float | None:
+        """The bordered control at which the secant predictor reaches V = ``final_volume``, if a step
+        of ``size`` would bring V to within the locate tolerance of it or past it (None otherwise).
+
+        That step is then made under volume control onto ``final_volume`` (``_homing``), from the
+        state the secant predicts there: the run ends on the final volume in one solve."""
+        if self.inflating or self._prev_vec is None or self._prev_load is None or self._prev_load == current:
+            return None
+        v0 = self.model.reference_volume
+        v = float(self.model.v_target.Get()) / v0
+        dv = v - self._prev_vt / v0  # the change of V/V0 over the last step
+        w = size / (current - self._prev_load)
+        if not (dv < 0 and w > 0) or v + dv * w > self.final_volume + self.locate_tolerance:
+            return None
+        self._homing = True
+        return current + (current - self._prev_load) * (self.final_volume - v) / dv
 
     def predict(self, current: float, target: float) -> None:
         """Secant predictor: extrapolate the last two converged states linearly in the control."""

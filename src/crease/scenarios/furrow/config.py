@@ -23,10 +23,11 @@ PRESETS: dict[str, dict[str, Any]] = {
     # The sharpening case: a wide plane-strain inclusion (R/ell = 3) whose thin gel cover is pulled in
     # strongly; surface tension gamma/(mu ell) = 0.002 regularises the tip (the surface band is meshed
     # at that length), wall tension 0.04 N/m (water/PDMS) the inclusion wall. Measured: kappa*ell grows
-    # to 22 at d/ell = 2.454, where the furrow loses stability (docs/furrow.md).
+    # to 22 at d/ell = 2.454, where the furrow loses stability (docs/furrow.md); its tip-stretch law is
+    # fitted over the steps of 0.02 in V/V0 (scaled to d) that it was measured with.
     "sharpening": dict(geometry="plane", radius=7.2, gap=2.4, modulus=1000.0, surface_tension=0.0048,
                        wall_tension=0.04, tip_size=2e-5, surface_size=0.002, refine_width=1.0,
-                       final_volume=0.1, max_curvature=200.0),
+                       final_volume=0.1, max_curvature=200.0, max_step=0.02),
 }
 
 
@@ -104,7 +105,7 @@ class FurrowConfig(InclusionSample):
     max_curvature: float = param(1e3, "stop when kappa*ell reaches this", gt=0)
     final_volume: float = param(0.05, "stop when V/V0 reaches this", gt=0, lt=1)
     initial_step: float = param(0.02, "first decrement of V/V0", gt=0, lt=1)
-    max_step: float = param(0.02, "largest decrement of V/V0 per step (in the control's units once "
+    max_step: float = param(0.06, "largest decrement of V/V0 per step (in the control's units once "
                             "the branch is followed in d or the tip stretch)", gt=0, lt=1)
     min_step: float = param(1e-6, "smallest step before the run stops", gt=0, lt=1)
     max_steps: int = param(2000, "step budget", gt=0)
