@@ -77,11 +77,12 @@ TIP_MODE_MARGIN = 0.1
 #: MAX_SKIPPED steps in a row.
 STABILITY_KEEP = 0.5
 MAX_SKIPPED = 10
-#: Under volume or deflection control steps are whole numbers of APPROACH_STEP (in V/V0, scaled like
-#: ``max_step``; tip control takes the steps it is given, up to ``max_step``), and at most one once an
-#: event is within reach: a monitored quantity falling at its rate over the last step would reach its
-#: threshold (the wall's creasing stretch, MIN_DET_F, MIN_FOOT_DET_F, MIN_SURFACE_STRETCH, a zero
-#: eigenvalue) within the next step at the largest size and APPROACH_MARGIN beyond it. A run then
+#: A deflation under volume or deflection control steps in whole numbers of APPROACH_STEP (in V/V0,
+#: scaled like ``max_step``; tip control and a re-inflation take the steps they are given, up to
+#: ``max_step``), and at most one once an event is within reach: a monitored quantity falling at its
+#: rate over the last step would reach its threshold (the wall's creasing stretch, MIN_DET_F,
+#: MIN_FOOT_DET_F, MIN_SURFACE_STRETCH, a zero eigenvalue) within the next step at the largest size and
+#: APPROACH_MARGIN beyond it. A run then
 #: passes through states of the run with ``max_step = APPROACH_STEP`` and approaches an event from the
 #: same state, in the same steps: past the wall's creasing threshold the branch is a mesh-scale
 #: bifurcation whose end depends on the steps (measured on ``fig2-plane``: steps of 0.045 in V/V0 there
@@ -524,7 +525,7 @@ class FurrowBranch:
 
     def _within_reach(self, rec: StepRecord, prev: StepRecord) -> bool:
         """Whether an event is within reach of ``rec`` (see ``APPROACH_STEP``)."""
-        if self.control_kind == "tip" or not self._last_step > 0:
+        if not self._gridded or not self._last_step > 0:
             return False
         reach = (self.max_step + APPROACH_MARGIN) * self._control_scale()
         monitors = [(rec.min_det_F, prev.min_det_F, MIN_DET_F),
@@ -761,12 +762,18 @@ class FurrowBranch:
             return None
         return self.observe(step, self.final_volume, rec.newton_iterations + report.iterations)
 
+    @property
+    def _gridded(self) -> bool:
+        """Whether steps are whole numbers of APPROACH_STEP: a deflation in V or d (tip control and a
+        re-inflation take the steps they are given)."""
+        return self.control_kind != "tip" and not self.inflating
+
     def _on_grid(self, size: float) -> float:
         """The step taken for the step control's ``size``: at most APPROACH_STEP once an event is within
         reach (``_approach``); before, a whole number of APPROACH_STEPs from that size up (scaled to the
         control). The states of a run are then states of the run with ``max_step = APPROACH_STEP``, and
         an event is approached from the same state, in the same steps, as that run approaches it."""
-        if self.control_kind == "tip":  # (the sharpening end, in the steps it is given)
+        if not self._gridded:
             return size
         base = APPROACH_STEP * self._control_scale()
         if self._approach:
