@@ -77,6 +77,11 @@ def records_to_dataset(records: list[CycleRecord], cfg: CycleConfig) -> xr.Datas
 #: (``no_crease_before_drained``); below it the liquid is a thin film whose collapse the model does not follow
 DRAINED = 0.1
 
+#: a fold of the free surface closer to the axis than this (ell), with the tip compressed beyond the
+#: creasing threshold, is the furrow's tip creasing while V still falls: the stable furrow ends at the
+#: last state before it (as at a loss of stability)
+TIP_FOLD = 0.01
+
 PHASES = ("furrow", "seed", "jump", "deflate", "inflate", "return", "done")
 
 
@@ -190,7 +195,8 @@ class CycleRun:
             self.timing[key] = self.timing.get(key, 0.0) + time.perf_counter() - t
 
     def _furrow(self) -> None:
-        """1. The furrow branch to its end (the first minimum of V, or a loss of stability): d_b, V_b."""
+        """1. The furrow branch to its end (the first minimum of V, a loss of stability or the tip folding,
+        whichever first): d_b, V_b."""
         from crease.scenarios.furrow.branch import FurrowBranch
 
         cfg, furrow = self.cfg, self.furrow
@@ -214,8 +220,8 @@ class CycleRun:
         self.furrow_count = len(recs)
         if end.reason == "volume_minimum":
             k_b = int(np.argmin([r.volume_fraction for r in recs]))
-        elif end.reason == "loss_of_stability":
-            k_b = len(recs) - 2  # the last stable state
+        elif end.reason == "loss_of_stability" or self._tip_creased(end, recs[-2] if len(recs) > 1 else None):
+            k_b = len(recs) - 2  # the last stable state, or the last before the tip folded
         else:
             k_b = None
         if k_b is None:
@@ -237,6 +243,16 @@ class CycleRun:
         for i, (r, vec) in enumerate(zip(recs, states)):
             self.save(furrow_record(i, r, "deflate", ndof), in_cycle=True,
                       state={"vec": vec} if i == len(recs) - 1 else None)
+
+    @staticmethod
+    def _tip_creased(end, last) -> bool:
+        """The furrow ended by its tip folding at the creasing compression: a fold of the surface within
+        ``TIP_FOLD`` of the axis, the tip's surface stretch of the last state before it below the flat
+        surface's creasing threshold (a fold at a tip less compressed is a failure of the mesh)."""
+        from crease.scenarios.block.config import VANISHING_STRETCH
+
+        return (end.reason == "surface_folding" and end.where is not None and end.where[0] < TIP_FOLD
+                and last is not None and last.tip_stretch < VANISHING_STRETCH)
 
     def _seed(self) -> None:
         """2. A first crease seeded on a furrow state less compressed than the creasing threshold, its

@@ -1,7 +1,7 @@
 """The stages of the hysteresis loop of paper Fig. 2, in plane strain, units of ell and mu.
 
-1. ``furrow_deflate``: deflate the inclusion on the furrow branch to its end: the first minimum of V (or
-   a loss of stability, whichever first): d_b, V_b.
+1. ``furrow_deflate``: deflate the inclusion on the furrow branch to its end: the first minimum of V, a
+   loss of stability or the tip folding at the creasing compression, whichever first: d_b, V_b.
 2. ``crease_seed``: a first crease (reference fold length ``seed_fold_length``) seeded on a furrow state
    still less compressed than the creasing threshold, its volume found by K = 0.
 3. ``crease_jump``: the crease of the same V as the furrow's end (the fold grown until V falls to V_b):
