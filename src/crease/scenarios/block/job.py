@@ -77,17 +77,16 @@ def crease_state(model: CreaseModel) -> dict:
 
 
 def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: int = 8) -> CreaseModel:
-    """Rescale the crease (X_C) until ``value(model) = target`` (secant in ln X_C)."""
+    """Rescale the crease (X_C) until ``value(model) = target`` (secant in ln X_C; for the fold length,
+    ``_aim_fold_length``)."""
+    if value is _fold_length:
+        return _aim_fold_length(model, target, tol=tol, max_iter=max_iter)
     x0, f0 = math.log(model.domain.fold_reference_length), value(model) - target
     if abs(f0) <= tol:
         return model
-    if value is _fold_length:
-        # L is nearly proportional to X_C (L/X_C = 0.856)
-        x1 = x0 + math.log(target / (f0 + target))
-    else:
-        # the fold-length law: X_C^2 ~ lambda_0 - lambda
-        gap = (VANISHING_STRETCH - target) / max(VANISHING_STRETCH - (f0 + target), 1e-6)
-        x1 = x0 + 0.5 * math.log(min(max(gap, 0.25), 4.0))
+    # the fold-length law: X_C^2 ~ lambda_0 - lambda
+    gap = (VANISHING_STRETCH - target) / max(VANISHING_STRETCH - (f0 + target), 1e-6)
+    x1 = x0 + 0.5 * math.log(min(max(gap, 0.25), 4.0))
     for _ in range(max_iter):
         model = rescaled_crease(model, math.exp(x1))
         x1 = math.log(model.domain.fold_reference_length)  # as meshed (quantized_length)
@@ -100,6 +99,25 @@ def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: i
         # at most 20 % in X_C per iteration: a long secant step lands off the branch
         x0, f0, x1 = x1, f1, x1 + float(np.clip(-f1 * (x1 - x0) / (f1 - f0), -0.2, 0.2))
     raise ConvergenceError(f"crease: no crease found for the target {target:g} (last residual {f1:.3e})",
+                           reason="fold secant")
+
+
+def _aim_fold_length(model: CreaseModel, target: float, *, tol: float, max_iter: int = 8) -> CreaseModel:
+    """Rescale the crease until its fold length is ``target``: L is proportional to X_C (L/X_C = 0.856
+    from X_C = 0.0029 to 0.05 H, to 0.1 %), so each iterate aims at ``X_C target / L`` of the crease at
+    hand, one rescaling step (``rescaled_crease``) at a time: a long way is aimed again after each step
+    with the ratio of the crease reached, and near the target an iterate lands within the remeshing
+    noise of L (about 4e-4 L, against a tolerance of 1e-3 L)."""
+    f = _fold_length(model) - target
+    for _ in range(max_iter):
+        if abs(f) <= tol:
+            return model
+        model = rescaled_crease(model, model.domain.fold_reference_length * target / (f + target), max_steps=1)
+        f = _fold_length(model) - target
+        log.info("fold length: X_C = %.6g H, L - target = %.3e H", model.domain.fold_reference_length, f)
+    if abs(f) <= tol:
+        return model
+    raise ConvergenceError(f"crease: no crease found for the fold length {target:g} (last residual {f:.3e})",
                            reason="fold secant")
 
 

@@ -230,13 +230,16 @@ class CreaseModel(CreasedBody):
         return self._solve_bordered(border, stretch=lambda: self.stretch)
 
     def solve_equilibrium(self, *, first_step: float = 0.01, fine_below: float = 0.66,
-                          fine_step: float = 0.0025, approach: float = 0.2) -> dict:
+                          fine_step: float = 0.0025, approach: float = 0.6) -> dict:
         """From a seeded fold (K < 0), follow lambda down until K has risen to ``approach`` times its
-        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_fold``).
+        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_fold``); if
+        that bordered solve fails from there, the path goes on to half that K first.
 
         Why in two stages (docs/crease.md): ``K = 0`` is far from the seed (K = -0.12 at 0.75 for
         X_C = 0.05 H), and the bordered solve from there stalls; following lambda with the tangent
-        predictor keeps every state an equilibrium of the bilateral fold.
+        predictor keeps every state an equilibrium of the bilateral fold. From K = 0.55 K_seed
+        (lambda = 0.65 for X_C = 0.05 H) the bordered solve converges in 7 iterations, the same crease
+        to 1e-14 in lambda as from K = 0.2 K_seed after five more steps of the path.
         """
         from crease.fold.observables import edge_intensity
 
@@ -256,12 +259,22 @@ class CreaseModel(CreasedBody):
             k = edge_intensity(self)
             log.info("fold path: lambda = %.5f, K = %.4e mu H^(1/2) (followed until K >= %.3e)", lam, k,
                      approach * k_seed)
-            if k >= approach * k_seed:
-                break
             if lam < fine_below + 1e-12:
                 step = min(step, fine_step)
-        log.info("fold path: solving K = 0 with lambda unknown from lambda = %.5f", lam)
-        return self.solve_fold(intensity_target=0.0)
+            if k < approach * k_seed:
+                continue
+            log.info("fold path: solving K = 0 with lambda unknown from lambda = %.5f", lam)
+            backup = self.vec.copy()
+            try:
+                return self.solve_fold(intensity_target=0.0)
+            except ConvergenceError:
+                if k >= 0.0 or approach < 0.1:
+                    raise
+                self.vec[:] = backup
+                self.stretch = lam
+                approach *= 0.5
+                log.info("fold path: the K = 0 solve failed from lambda = %.5f; on to K >= %.3e first", lam,
+                         approach * k_seed)
 
     def cusp_traction(self) -> float:
         self._fold_fixed()
@@ -270,7 +283,7 @@ class CreaseModel(CreasedBody):
 
     def carried_to(self, domain: BlockDomain | None = None, mesh_options: FoldGrading | None = None,
                    *, scale: float = 1.0, stretch_guess: float | None = None,
-                   material: Material | None = None) -> "CreaseModel":
+                   material: Material | None = None, variants: int = 3) -> "CreaseModel":
         """A model on a new mesh (finer at C, or for another fold length), or of another ``material``,
         whose state is this one carried over by the similarity map (``transfer_state``) and solved again
         for ``K = 0``.
@@ -280,7 +293,8 @@ class CreaseModel(CreasedBody):
         traction at C stalls the first Newton solve (X_C 0.045 -> 0.0405 H: residual stuck at 2e-5 at C);
         from the old lambda the bordered solve must change lambda by ~1e-3 at once, and its line search
         stalls too (0.0429 -> 0.0407 H). Near the predicted lambda, K is small and the bordered solve
-        converges in 4 iterations."""
+        converges in 4 iterations. ``variants``: how many neighbouring meshes to try
+        (``crease.geometry.grading.mesh_variants``)."""
         domain = domain or self.domain
         mesh_options = mesh_options or self.mesh_options
         material = material or self.material
@@ -293,7 +307,7 @@ class CreaseModel(CreasedBody):
             new.solve_fold(intensity_target=0.0)
             return new
 
-        return solved_on_a_mesh(mesh_variants(mesh_options), build,
+        return solved_on_a_mesh(mesh_variants(mesh_options, variants), build,
                                 f"the crease of X_C = {domain.fold_reference_length:.6g} H")
 
 
@@ -387,17 +401,29 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
 
 COARSE_CUSP = 1e-2  # element size at C (units of X_C) for seeding, following and rescaling
 COARSE_TIP = 1e-3  # element size at T (units of X_C), the same
-# The path to the crease. None of these changes the crease found, only how many solves reach it: on the
-# `crease fold` default (L = H/320) the same secant iterates X_C, the same final mesh (58,737 DOFs) and
-# lambda to 1e-15 as with shorter steps (seed in 10 steps, lambda in 0.01/0.0025, X_C by 1.5, C and T
-# by 10 per mesh), in half the time. A step that fails is still cut: refine_crease refines by the square
-# root, rescaled_crease halves its step, carried_to tries neighbouring meshes, solve_fixed_to and
-# solve_equilibrium halve theirs.
-SEED_STEPS = 5  # the seed's fold pushed onto the symmetry line in this many steps
-FOLLOW_STEP = 0.02  # lambda followed from the seed in these steps ...
+# The path to the crease. None of these changes the crease of a given X_C, only how many solves reach
+# it: the seeded crease is the same to 1e-14 in lambda with these steps as with those of 10 to 20 more
+# solves (lambda in 0.02/0.005, K = 0 solved from K = 0.2 K_seed), a crease rescaled to the same X_C in
+# one, two or three steps is the same to 1e-12, and refined in one mesh or in two to 1e-11 (the
+# `crease fold` default, docs/crease.md, "Cost"). A step that fails is still cut: refine_crease refines
+# by the square root, rescaled_crease halves its step, carried_to tries neighbouring meshes,
+# solve_fixed_to and solve_equilibrium halve theirs.
+SEED_STEPS = 6  # the seed's fold pushed onto the symmetry line in this many steps
+FOLLOW_STEP = 0.05  # lambda followed from the seed in these steps ...
 FINE_FOLLOW_STEP = 0.005  # ... and these below 0.66
-RESCALE_RATIO = 4.0  # X_C rescaled by at most this factor per step
-REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh (1e4 at once fails at X_C = 0.05 H)
+# X_C rescaled by at most this factor per step; by at most SEED_RESCALE_RATIO in the first step from a
+# crease that was not itself rescaled (the seed). Measured from the seed (X_C = 0.05 H): by 2 and 2.4
+# in 5 bordered iterations, by 3.7 in 20 (damped), by 3.4 not on the first mesh (19 iterations, then 7 on
+# its neighbour); from a rescaled crease by 3.7, 6.9 and 8.6 in 4-6 iterations.
+RESCALE_RATIO = 8.0
+SEED_RESCALE_RATIO = 2.0
+REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh ...
+# ... or, for folds up to REFINE_AT_ONCE_BELOW, to their final sizes in one mesh (REFINE_AT_ONCE: from
+# 1e-2 X_C at C and 1e-3 X_C at T to 1e-6 X_C), tried on one mesh before the steps of REFINE_FACTOR.
+# Measured: in 6 bordered iterations at X_C = 0.00365 and 0.0146 H (the same lambda to 1e-11 as in two
+# steps); the line search stalls at a merit of 1e-6 at X_C = 0.025 and 0.05 H.
+REFINE_AT_ONCE = 1e4
+REFINE_AT_ONCE_BELOW = 0.015
 
 
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
@@ -421,25 +447,30 @@ def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP
 
 
 def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None = None, *,
-                  factor: float = REFINE_FACTOR) -> CreaseModel:
+                  factor: float | None = None) -> CreaseModel:
     """Refine the mesh at C (and at T) by ``factor`` at a time down to ``cusp_size`` (``tip_size``), each
     state carried over and solved again for K = 0; a refinement that does not converge is made again in
-    steps of the square root of its factor, down to 10. (The regular K = 0 field survives the
-    interpolation, and near T the carried fold solution does; the seeding fails on meshes graded below
-    1e-2 X_C at C and 1e-3 X_C at T, docs/crease.md.)"""
+    steps of the square root of its factor, down to 10. The default factor is ``REFINE_AT_ONCE`` for
+    X_C <= ``REFINE_AT_ONCE_BELOW`` (tried on one mesh only), ``REFINE_FACTOR`` above. (The regular
+    K = 0 field survives the interpolation, and near T the carried fold solution does; the seeding
+    fails on meshes graded below 1e-2 X_C at C and 1e-3 X_C at T, docs/crease.md.)"""
     mo = model.mesh_options
     cusp, tip = mo.cusp_size, mo.tip_size
     tip_size = tip if tip_size is None else tip_size
+    if factor is None:
+        small = model.domain.fold_reference_length <= REFINE_AT_ONCE_BELOW * (1 + 1e-9)
+        factor = REFINE_AT_ONCE if small else REFINE_FACTOR
     while cusp > cusp_size * (1 + 1e-9) or tip > tip_size * (1 + 1e-9):
         new_cusp, new_tip = max(cusp / factor, cusp_size), max(tip / factor, tip_size)
         log.info("refining: C to %.3g X_C, T to %.3g X_C (on to %.3g and %.3g)", new_cusp, new_tip, cusp_size,
                  tip_size)
         try:
-            model = model.carried_to(mesh_options=FoldGrading(tip_size=new_tip, cusp_size=new_cusp))
+            model = model.carried_to(mesh_options=FoldGrading(tip_size=new_tip, cusp_size=new_cusp),
+                                     variants=1 if factor > REFINE_FACTOR * (1 + 1e-9) else 3)
         except ConvergenceError:
             if factor <= 10.0 * (1 + 1e-9):
                 raise
-            factor = max(math.sqrt(factor), 10.0)
+            factor = min(max(math.sqrt(factor), 10.0), REFINE_FACTOR)
             log.info("refining C and T by %g at a time", factor)
             continue
         cusp, tip = new_cusp, new_tip
@@ -447,19 +478,33 @@ def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None =
 
 
 def rescaled_crease(model: CreaseModel, fold_reference_length: float, *, max_ratio: float = RESCALE_RATIO,
-                    depth: int = 4) -> CreaseModel:
+                    depth: int = 4, max_steps: int | None = None) -> CreaseModel:
     """The crease of another reference fold length, from ``model`` by the similarity map (K = 0 again).
 
-    Taken in steps of at most ``max_ratio`` in X_C; a step that fails is halved (in ln X_C), ``depth``
-    times at most. (Measured from X_C = 0.05 H down to 0.0029 H: steps of 10 % and of 50 % all converge,
-    3-7 bordered iterations each; docs/crease.md.)"""
-    x0, x1 = math.log(model.domain.fold_reference_length), math.log(fold_reference_length)
-    n = max(1, math.ceil(abs(x1 - x0) / math.log(max_ratio) - 1e-9))
-    for k in range(1, n + 1):
-        model = _rescale_step(model, math.exp(x0 + (x1 - x0) * k / n), depth)
-        log.info("rescaled: X_C = %.5g H, lambda = %.5f (%d/%d on to X_C = %.5g H)", model.domain.fold_reference_length,
-                 model.stretch, k, n, fold_reference_length)
-    return model
+    Taken in equal steps (in ln X_C) of at most ``max_ratio`` in X_C, after a first step of at most
+    ``SEED_RESCALE_RATIO`` from a crease that was not rescaled itself (the seed); a step that fails is
+    halved (in ln X_C), ``depth`` times at most. ``max_steps``: stop after that many steps on the way (the caller aims
+    again from there). (Measured from X_C = 0.05 H down to 0.0029 H: steps of 10 % and of 50 % all
+    converge, 3-7 bordered iterations each; docs/crease.md.)"""
+    x1 = math.log(fold_reference_length)
+    steps = 0
+    while True:
+        x0 = math.log(model.domain.fold_reference_length)
+        d = x1 - x0
+        if model.rescaled_from is None and max_ratio > SEED_RESCALE_RATIO:
+            n = 1 if abs(d) <= math.log(SEED_RESCALE_RATIO) else 2
+            x = x0 + math.copysign(math.log(SEED_RESCALE_RATIO), d)
+        else:
+            n = max(1, math.ceil(abs(d) / math.log(max_ratio) - 1e-9))
+            x = x0 + d / n
+        last = n == 1
+        x = x1 if last else x
+        model = _rescale_step(model, math.exp(x), depth)
+        steps += 1
+        log.info("rescaled: X_C = %.5g H, lambda = %.5f (step %d on to X_C = %.5g H)",
+                 model.domain.fold_reference_length, model.stretch, steps, fold_reference_length)
+        if last or (max_steps is not None and steps >= max_steps):
+            return model
 
 
 def stretch_predictor(stretch: float, scale: float, vanishing_stretch: float = VANISHING_STRETCH) -> float:
