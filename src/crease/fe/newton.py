@@ -338,6 +338,7 @@ class Newton:
             raise ConvergenceError(f"{where}residual is not finite at the initial guess", step=step)
         fallback_used = False
         it = 0
+        r = self._res.FV().NumPy().copy()  # the residual at the current state (merit evaluated it)
         while m > tol:
             if it >= opt.max_iterations:
                 if not math.isfinite(report.floor):
@@ -350,15 +351,19 @@ class Newton:
                     f"tolerance {tol:.3e}; {self._history_text(report)})", step=step)
             self._assemble()
             inv = self.factorise()
-            du, lin = self._solve_checked(inv, self.residual().copy())
+            if r is None:
+                r = self.residual().copy()
+            du, lin = self._solve_checked(inv, r)
             if lin > LINEAR_RTOL:
                 self._switch_solver(f"linear residual {lin:.1e}")
                 inv = self.factorise()
-                du, lin = self._solve_checked(inv, self.residual().copy())
+                du, lin = self._solve_checked(inv, r)
             dlam = 0.0
             if border is not None:
                 du, dlam = self._bordered_step(inv, du, g, border)
             alpha, m_new, g_new = self._line_search(du, dlam, border, m, tol)
+            # an accepted step's merit was the last residual evaluated; a failed search restored the state
+            r = self._res.FV().NumPy().copy() if alpha is not None else None
             if alpha is None:
                 if not math.isfinite(report.floor):  # only needed here: one |K| |x| product
                     report.floor = self.roundoff_floor(border)
