@@ -31,8 +31,8 @@ KIND = "fold"
 # following lambda to K = 0 work there; at some other X_C they fail (X_C = 0.0467 H: the fold could not
 # be followed below lambda = 0.680, docs/crease.md), while rescaling a solved crease in small steps works.
 SEED_REFERENCE_LENGTH = 0.05
-# The default is the paper's Fig. 4 block, H = 320 L (lambda = 0.6473, cusp over 5.2 decades,
-# ~100 s on 2 cores, docs/crease.md).
+# The default is the paper's Fig. 4 block, H = 320 L (lambda = 0.6473, cusp over 5.3 decades,
+# ~40 s of CPU, docs/crease.md).
 DEFAULT_FOLD_LENGTH = 1.0 / 320.0
 #: the rays from T (reference angle Theta from the downward vertical) on which the state is compared
 #: with the fold solution (SP), and the points per ray, from 10 tip elements to X_C/10

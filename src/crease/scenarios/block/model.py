@@ -420,10 +420,11 @@ SEED_RESCALE_RATIO = 2.0
 REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh ...
 # ... or, for folds up to REFINE_AT_ONCE_BELOW, to their final sizes in one mesh (REFINE_AT_ONCE: from
 # 1e-2 X_C at C and 1e-3 X_C at T to 1e-6 X_C), tried on one mesh before the steps of REFINE_FACTOR.
-# Measured: in 6 bordered iterations at X_C = 0.00365 and 0.0146 H (the same lambda to 1e-11 as in two
-# steps); the line search stalls at a merit of 1e-6 at X_C = 0.025 and 0.05 H.
+# Measured: in 4-6 bordered iterations at seven X_C from 0.0029 to 0.00366 H (the same lambda to 1e-11
+# as in two steps); at X_C = 0.0146 H on one of two neighbouring X_C, the line search stalling at a merit
+# of 2e-7 on the other; at 0.025 and 0.05 H it stalls at 1e-6.
 REFINE_AT_ONCE = 1e4
-REFINE_AT_ONCE_BELOW = 0.015
+REFINE_AT_ONCE_BELOW = 0.005
 
 
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
