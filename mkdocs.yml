@@ -99,6 +99,7 @@ nav:
       - The furrow: furrow.md
       - The hysteresis loop: cycle.md
       - The flat layer's instability: stability.md
+      - The bent block: bend.md
       - Other solids: materials.md
   - Known limits: limits.md
   - API reference:

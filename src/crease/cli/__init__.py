@@ -40,6 +40,7 @@ SCENARIOS = {
     "fold": ("crease.scenarios.block.config:CreaseConfig", "crease.cli.fold"),
     "cycle": ("crease.scenarios.cycle.config:CycleConfig", "crease.cli.cycle"),
     "stability": ("crease.scenarios.stability.config:StabilityConfig", "crease.cli.stability"),
+    "bend": ("crease.scenarios.bend.config:BendConfig", "crease.cli.bend"),
     "reproduce": ("crease.reproduce.config:ReproduceConfig", "crease.cli.reproduce"),
     "study": ("crease.study.config:Study", "crease.cli.study"),
 }
@@ -107,6 +108,7 @@ _SUBAPPS = [
     ("crease.cli.fold", "app", None),
     ("crease.cli.cycle", "app", None),
     ("crease.cli.stability", "app", None),
+    ("crease.cli.bend", "app", None),
     ("crease.cli.reproduce", "app", None),
     ("crease.cli.study", "app", None),
     ("crease.theory.cli", "app", "theory"),

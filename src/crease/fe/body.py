@@ -23,11 +23,14 @@ class Body:
     """Spaces, state and Lagrangian of one mesh of a solid in the mixed (u, p) form.
 
     ``dirichlet_x`` / ``dirichlet_y``: boundary names (``"a|b"``) where u_x / u_y are prescribed;
-    ``multipliers``: boundary names, one global scalar unknown each (components 3, 4, ... of the state).
+    ``multipliers``: boundary names, one global scalar unknown each (components 3, 4, ... of the state);
+    ``boundary_fields``: boundary names, one field of order ``order`` on each (after the multipliers: the
+    multiplier of a constraint along that boundary).
     """
 
     def __init__(self, mesh: ngs.Mesh, *, geometry: Geometry = "plane", material: Material | None = None,
-                 order: int = 2, dirichlet_x: str = "", dirichlet_y: str = "", multipliers: tuple[str, ...] = ()):
+                 order: int = 2, dirichlet_x: str = "", dirichlet_y: str = "", multipliers: tuple[str, ...] = (),
+                 boundary_fields: tuple[str, ...] = ()):
         self.mesh = mesh
         self.geometry = geometry
         self.material = material or NeoHookean()
@@ -36,6 +39,7 @@ class Body:
         vy = ngs.H1(mesh, order=order, dirichlet=dirichlet_y)
         q = ngs.H1(mesh, order=order - 1)
         extra = [ngs.NumberSpace(mesh, definedon=mesh.Boundaries(b)) for b in multipliers]
+        extra += [ngs.H1(mesh, order=order, definedon=mesh.Boundaries(b)) for b in boundary_fields]
         self.space = ngs.FESpace([vx, vy, q, *extra])
         self.state = ngs.GridFunction(self.space)
         self.trial = self.space.TrialFunction()

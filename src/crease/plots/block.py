@@ -84,17 +84,8 @@ def build_crease_figure(run: Path | str):
     ins.set_title("reference", fontsize=7)
 
     # (b) profile above C, log-log, with the free fit
-    c = fits["cusp"]
     above = ok_p & (px > 0) & (py > 0)
-    ax_b.loglog(px[above], py[above], ".", ms=3, label="surface above C")
-    if c["exponent"] is not None:
-        xf = np.geomspace(c["x_min"], c["x_max"], 50)
-        ax_b.loglog(xf, c["prefactor"] * xf ** c["exponent"], "r-", gid="fit-cusp",
-                    label=f"y = A x^n: n = {c['exponent']:.4f} over {c['decades']:.1f} decades")
-    else:
-        not_determined(ax_b, "y = A x^n above C", c.get("reason"))
-    ax_b.set_xlabel("x / H (from C)")
-    ax_b.set_ylabel("y / H (from C)")
+    cusp_panel(ax_b, px[above], py[above], fits["cusp"], "surface above C")
     panel_title(ax_b, "b", "cusp above C, y ~ (a x)^(2/3)")
     tr_ = fits["traction"]
     pos = ok_t & (s > 0) & (t > 0)
@@ -111,6 +102,19 @@ def build_crease_figure(run: Path | str):
     ins2.tick_params(labelsize=6)
     legend_below(fig)
     return fig
+
+
+def cusp_panel(ax, px, py, cusp: dict, label: str) -> None:
+    """The profile above C, log-log, with the free fit ``cusp`` (``cusp_fits``) or its reason."""
+    ax.loglog(px, py, ".", ms=3, label=label)
+    if cusp["exponent"] is not None:
+        xf = np.geomspace(cusp["x_min"], cusp["x_max"], 50)
+        ax.loglog(xf, cusp["prefactor"] * xf ** cusp["exponent"], "r-", gid="fit-cusp",
+                  label=f"y = A x^n: n = {cusp['exponent']:.4f} over {cusp['decades']:.1f} decades")
+    else:
+        not_determined(ax, "y = A x^n above C", cusp.get("reason"))
+    ax.set_xlabel("x / H (from C)")
+    ax.set_ylabel("y / H (from C)")
 
 
 def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:

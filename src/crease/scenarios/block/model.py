@@ -32,6 +32,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -73,6 +74,10 @@ def homogeneous_energy(stretch: float, area: float, material: Material | None = 
 class CreaseModel(CreasedBody):
     """Spaces, Lagrangian, contact surface and the two solvers for one mesh of the creased block."""
 
+    #: the boundaries where u_x and u_y are prescribed, and those that carry a multiplier field
+    dirichlet_x, dirichlet_y = "axis|wall", "bottom"
+    boundary_fields: tuple[str, ...] = ()
+
     def __init__(self, domain: BlockDomain, mesh_options: FoldGrading | None = None,
                  material: Material | None = None, options: NewtonOptions | None = None,
                  surface_tension: float = 0.0):
@@ -84,10 +89,10 @@ class CreaseModel(CreasedBody):
         self.mesh = block_mesh(domain, mo)
         self.mesh_time = time.perf_counter() - t
         mesh = self.mesh
-        self.body = Body(mesh, geometry="plane", material=self.material, dirichlet_x="axis|wall",
-                         dirichlet_y="bottom")
+        self.body = Body(mesh, geometry="plane", material=self.material, dirichlet_x=self.dirichlet_x,
+                         dirichlet_y=self.dirichlet_y, boundary_fields=self.boundary_fields)
         self.space, self.state, self.lagrangian = self.body.space, self.body.state, self.body.lagrangian
-        self.vx, self.vy, self.vp = self.space.components
+        self.vx, self.vy, self.vp = self.space.components[:3]
         # optional surface tension on the free surface beyond C (gamma / (mu H)); a regulariser of the
         # mesh-scale wrinkling of the compressed surface during seeding, ramped to zero afterwards
         self.surface_tension = ngs.Parameter(float(surface_tension))
@@ -137,6 +142,20 @@ class CreaseModel(CreasedBody):
 
     def energy_difference(self) -> float:
         return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material)
+
+    def uncreased_field(self, points: np.ndarray, stretch: float):
+        """(u_x, u_y, p) of the uncreased state at ``stretch`` at the reference ``points`` (n, 2): the
+        homogeneous compression about the bottom on the axis (``transfer_state`` splits it off)."""
+        h = self.material.plane_strain(stretch)
+        return (points[:, 0] * (stretch - 1.0), (points[:, 1] + self.domain.depth) * (h.stretch_y - 1.0),
+                np.full(len(points), h.pressure))
+
+    def impose_supports(self, stretch: float) -> None:
+        """The prescribed values of a carried state: the walls at ``stretch``, u_y = 0 on the bottom,
+        u_x = 0 on the axis."""
+        self.set_stretch(stretch)
+        self.vec[self.body.offset(1) + _boundary_dofs(self.vy, "bottom")] = 0.0
+        self.vec[_boundary_dofs(self.vx, "axis")] = 0.0
 
     # --- saving and restoring a solved state (checkpoints) -----------------------------------------
     def state_arrays(self) -> dict[str, np.ndarray]:
@@ -191,9 +210,11 @@ class CreaseModel(CreasedBody):
         """
         self.set_homogeneous(stretch)
         xc = self.domain.fold_reference_length
-        # u_y of T: the homogeneous top, lowered by X_C/sqrt2 (the fold solution's T for a fold of X_C)
+        # u_y of T: the uncreased top, lowered by X_C/sqrt2 (the fold solution's T for a fold of X_C)
+        cy = self.contact_y
+        u_tip = float(self.vec[cy.vertex_dofs[int(np.argmin(cy.vertex_X))] + cy.offset])
         self._push_fold_onto_axis(
-            self.domain.depth * (self.material.plane_strain(stretch).stretch_y - 1.0) - xc / math.sqrt(2.0), steps,
+            u_tip - xc / math.sqrt(2.0), steps,
             progress=lambda k, n: log.info("seed: the fold surface %d/%d of the way onto the symmetry line "
                                            "(lambda = %.3f, %d DOFs)", k, n, stretch, self.ndof))
         fx = self._fold_fixed()
@@ -286,7 +307,7 @@ class CreaseModel(CreasedBody):
         material = material or self.material
 
         def build(variant):
-            new = CreaseModel(domain, variant, material, self.options)
+            new = type(self)(domain, variant, material, self.options)
             transfer_state(self, new, scale, stretch=stretch_guess)
             # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever
             # the guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
@@ -333,7 +354,6 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
     d = old.domain
     lam_o = old.stretch
     lam_n = lam_o if stretch is None else float(stretch)
-    h_o, h_n = old.material.plane_strain(lam_o), new.material.plane_strain(lam_n)
     xc = max(d.fold_reference_length, new.domain.fold_reference_length)
     r2 = min(0.25, 0.45 * min(s, 1.0) * min(d.half_width, d.depth))
     r1 = min(3.0 * xc, 0.5 * r2)
@@ -343,9 +363,9 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
         """delta_old (x, y) and the pressure perturbation at reference points Q (clipped to the domain)."""
         Qc = np.column_stack([np.clip(Q[:, 0], 0.0, d.half_width), np.clip(Q[:, 1], -d.depth, 0.0)])
         mp = old.mesh(Qc[:, 0], Qc[:, 1])
-        dx = np.array(ux_o(mp)).ravel() + Qc[:, 0] * (1.0 - lam_o)
-        dy = np.array(uy_o(mp)).ravel() + (Qc[:, 1] + d.depth) * (1.0 - h_o.stretch_y)
-        return dx, dy, np.array(p_o(mp)).ravel() - h_o.pressure
+        bx, by, bp = old.uncreased_field(Qc, lam_o)
+        return (np.array(ux_o(mp)).ravel() - bx, np.array(uy_o(mp)).ravel() - by,
+                np.array(p_o(mp)).ravel() - bp)
 
     def phi(P):
         rad = np.hypot(P[:, 0], P[:, 1])
@@ -355,34 +375,38 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
         dx = s * (w * near[0] + (1.0 - w) * far[0])
         dy = s * (w * near[1] + (1.0 - w) * far[1])
         dp = w * near[2] + (1.0 - w) * s * far[2]  # stresses: scale-free near T, ~ L/r far away
-        ux = dx + P[:, 0] * (lam_n - 1.0)
-        uy = dy + (P[:, 1] + new.domain.depth) * (h_n.stretch_y - 1.0)
-        return ux, uy, dp + h_n.pressure
+        bx, by, bp = new.uncreased_field(P, lam_n)
+        return dx + bx, dy + by, dp + bp
 
-    vec = new.vec
-    verts, vdofs, ev, mids, edofs = _node_points(new.vx, new.mesh)
-    uxv, uyv, pv = phi(verts)
-    uxm, uym, _ = phi(mids)
-    off_y, off_p = new.space.Range(1).start, new.space.Range(2).start
-    _, vdofs_y, _, _, edofs_y = _node_points(new.vy, new.mesh)
-    _, vdofs_p, _, _, _ = _node_points(new.vp, new.mesh)
+    set_nodal_state(new, phi)
+    new.impose_supports(lam_n)
+
+
+def set_nodal_state(model: CreaseModel, field) -> None:
+    """The state of ``model`` interpolated from ``field(points) -> (u_x, u_y, p)`` at reference points (n, 2):
+    P2 at the vertices and edge midpoints (NGSolve's hierarchical edge DOF ``8 ((u_a + u_b)/2 - u_mid)``),
+    the pressure at the vertices."""
+    vec = model.vec
+    verts, vdofs, ev, mids, edofs = _node_points(model.vx, model.mesh)
+    uxv, uyv, pv = field(verts)
+    uxm, uym, _ = field(mids)
+    off_y, off_p = model.space.Range(1).start, model.space.Range(2).start
+    _, vdofs_y, _, _, edofs_y = _node_points(model.vy, model.mesh)
+    _, vdofs_p, _, _, _ = _node_points(model.vp, model.mesh)
     vec[vdofs] = uxv
     vec[edofs] = 8.0 * (0.5 * (uxv[ev[:, 0]] + uxv[ev[:, 1]]) - uxm)
     vec[off_y + vdofs_y] = uyv
     vec[off_y + edofs_y] = 8.0 * (0.5 * (uyv[ev[:, 0]] + uyv[ev[:, 1]]) - uym)
     vec[off_p + vdofs_p] = pv
-    new.set_stretch(lam_n)
-    # the bottom keeps u_y = 0 exactly
-    bottom = set()
-    for el in new.mesh.Elements(ngs.BND):
-        if el.mat == "bottom":
-            bottom.update(new.vy.GetDofNrs(el))
-    vec[off_y + np.array(sorted(bottom), dtype=int)] = 0.0
-    axis = set()
-    for el in new.mesh.Elements(ngs.BND):
-        if el.mat == "axis":
-            axis.update(new.vx.GetDofNrs(el))
-    vec[np.array(sorted(axis), dtype=int)] = 0.0
+
+
+def _boundary_dofs(space, boundary: str) -> np.ndarray:
+    """The DOFs of ``space`` on the boundary ``boundary`` (vertices and edges), sorted."""
+    dofs = set()
+    for el in space.mesh.Elements(ngs.BND):
+        if el.mat == boundary:
+            dofs.update(space.GetDofNrs(el))
+    return np.array(sorted(dofs), dtype=int)
 
 
 COARSE_CUSP = 1e-2  # element size at C (units of X_C) for seeding, following and rescaling
@@ -401,17 +425,20 @@ REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh (1e4 at once fa
 
 
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
-                 seed_stretch: float = 0.75, material: Material | None = None) -> CreaseModel:
+                 seed_stretch: float = 0.75, material: Material | None = None,
+                 domain: BlockDomain | None = None, model_class: type[CreaseModel] | None = None) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
-    to ``cusp_size`` and ``tip_size``.
+    to ``cusp_size`` and ``tip_size``. ``domain`` (its fold length replaced) and ``model_class`` give
+    another creased block (the bent block of ``crease.scenarios.bend``).
 
     Every material is seeded as the neo-Hookean solid and carried to its own energy at K = 0 on the
     coarse mesh (one bordered solve, 1-2 s). Why: seeded directly, Mooney-Rivlin (C2 fraction 0.2) and
     the compressible solid at K = inf stall in the first step of the push onto the symmetry line
     (merit 1e-7 and 1e-2), where the elements at T are distorted most."""
-    model = CreaseModel(BlockDomain(fold_reference_length=fold_reference_length),
-                        FoldGrading(tip_size=max(tip_size, COARSE_TIP), cusp_size=max(cusp_size, COARSE_CUSP)))
+    domain = replace(domain or BlockDomain(), fold_reference_length=fold_reference_length)
+    model = (model_class or CreaseModel)(domain, FoldGrading(tip_size=max(tip_size, COARSE_TIP),
+                                                             cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch, steps=SEED_STEPS)
     model.solve_equilibrium(first_step=FOLLOW_STEP, fine_step=FINE_FOLLOW_STEP)
     if material is not None and material != model.material:
@@ -484,7 +511,7 @@ def _rescale_step(model: CreaseModel, xc: float, depth: int) -> CreaseModel:
     xc = quantized_length(xc)
     s = xc / model.domain.fold_reference_length
     try:
-        new = model.carried_to(BlockDomain(fold_reference_length=xc), scale=s,
+        new = model.carried_to(replace(model.domain, fold_reference_length=xc), scale=s,
                                stretch_guess=stretch_predictor(model.stretch, s, branch_vanishing_stretch(model)))
         new.rescaled_from = (model.domain.fold_reference_length, model.stretch)
         return new

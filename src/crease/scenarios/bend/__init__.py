@@ -1,0 +1,1 @@
+"""The bent block whose inner face creases (``crease bend``)."""
