@@ -5,8 +5,8 @@ Physics (units: the block's thickness H for lengths, mu for stresses). Half of a
 and length 2W, in plane strain: the reference rectangle ``0 <= X <= W, -H <= Y <= 0``. The inner face
 ``Y = 0`` carries the crease at its middle (the symmetry line ``X = 0``, the fold T-C on it exactly as in
 the compressed block: bilateral frictionless contact on ``0 <= X <= X_C``, ``K = 0`` at C). The outer
-face ``Y = -H`` is free, the symmetry line below T has ``u_x = 0``, and the end section ``X = W`` is
-held on the pure-bending field of the end rotation ``theta`` (both components).
+face ``Y = -H`` is free, the symmetry line below T has ``u_x = 0``, and the end section ``X = W`` lies on
+a frictionless platen turned to the end rotation ``theta`` of pure bending (``BendModel``).
 
 **Pure bending** (Rivlin's solution of an incompressible isotropic solid). A block bent to the
 curvature ``alpha`` (angle per reference length) maps ``(X, Y)`` to the annular sector
@@ -19,8 +19,8 @@ need ``W(lambda_o) = W(lambda_i)`` (``W(lambda)`` the plane-strain energy, symme
 1/lambda`` for every solid of (I1, I2)), so ``lambda_o = 1/lambda_i`` and ``2 H alpha = lambda_i^-2 -
 lambda_i^2``; the radial stress is ``sigma_rr = W(lambda) - W(lambda_i)``. The load parameter is the
 *inner-face stretch* ``lambda_i`` of this uncreased state (``stretch``, as the compression of the block),
-the end rotation ``theta = alpha W`` follows from it. A compressible solid's end section is held on the
-same (incompressible) field.
+the end rotation ``theta = alpha W`` follows from it. A compressible solid's platen is turned as for
+the incompressible one.
 """
 
 from __future__ import annotations
