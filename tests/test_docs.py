@@ -55,12 +55,13 @@ def test_option_tables_come_from_the_code(site):
     from crease.scenarios.cycle.config import CycleConfig
     from crease.scenarios.furrow.config import FurrowConfig
     from crease.scenarios.stability.config import StabilityConfig
+    from crease.scenarios.bend.config import BendConfig
 
     commands = typer.main.get_command(crease.cli.app).commands
     for command, cls, page in (("furrow", FurrowConfig, "tutorials/furrow"), ("fold", CreaseConfig, "tutorials/fold"),
                                ("cycle", CycleConfig, "tutorials/cycle"),
                                ("reproduce", ReproduceConfig, "tutorials/reproduce"),
-                               ("stability", StabilityConfig, "stability")):
+                               ("stability", StabilityConfig, "stability"), ("bend", BendConfig, "bend")):
         html = (site / page / "index.html").read_text()
         assert "<!-- options:" not in html and "<!-- command-options:" not in html
         cli = {o for p in commands[command].params for o in p.opts}
