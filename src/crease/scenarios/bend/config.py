@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from crease.errors import ConfigError
 from crease.fe.materials import MaterialChoice
+from crease.geometry.grading import FoldGrading
 from crease.params import param
 
 #: the longest fold of the branch (units of H): the block crease's limit (``crease fold --fold-length``)
@@ -31,6 +32,8 @@ class BendConfig(MaterialChoice):
     tip_size: float = param(1e-4, "element size at the fold tip T of the refined crease", unit="X_C", ge=1e-9,
                             le=1e-3)
     cusp_size: float = param(1e-4, "element size at C of the refined crease", unit="X_C", ge=1e-9, le=1e-2)
+    mesh_scale: float = param(1.0, "every element size of the mesh but those at C and T of the branch's "
+                              "creases (the surface layer, the fold, the bulk) times this factor", ge=0.25, le=2.0)
     block_size: float = param(10.0, "block thickness H: the length scale of branch.nc and the fields",
                               unit="mm", gt=0)
     modulus: float = param(1000.0, "shear modulus mu: the stress scale of branch.nc and the fields",
@@ -46,3 +49,10 @@ class BendConfig(MaterialChoice):
             raise ConfigError(f"--fold-lengths N must be an integer in [2, 40] (got {n:g})")
         if a == b:
             raise ConfigError(f"--fold-lengths START and STOP must differ (got {a:g} twice)")
+
+    def grading(self) -> FoldGrading:
+        """The mesh sizes of the branch's creases (C and T as the block's branch: 1e-2 and 1e-3 X_C)."""
+        base = FoldGrading()
+        f = self.mesh_scale
+        return FoldGrading(fold_size=base.fold_size * f, layer_size=base.layer_size * f,
+                           max_size=base.max_size * f)

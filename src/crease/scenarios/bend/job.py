@@ -87,7 +87,7 @@ def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) 
             records = []
             log.info("seeding the bent crease of X_C = %g H", SEED_REFERENCE_LENGTH)
             coarse = solve_crease(SEED_REFERENCE_LENGTH, material=config.solid, domain=domain,
-                                  model_class=BendModel)
+                                  model_class=BendModel, grading=config.grading())
         for k, L in enumerate(targets[len(records):], start=len(records) + 1):
             log.info("step %d/%d: the bent crease of L = %.5g H", k, len(targets), L)
             coarse = _secant(coarse, _fold_length, L, tol=1e-3 * L)
@@ -133,7 +133,8 @@ def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) 
             "contact": {"max_penetration": float(ds.max_penetration.max()),
                         "max_tension": float(ds.max_tension.max())},
             "mesh": {"dofs": int(last.dofs), "branch_dofs": [int(v) for v in branch.dofs.values],
-                     "tip_size": config.tip_size, "cusp_size": config.cusp_size},
+                     "tip_size": config.tip_size, "cusp_size": config.cusp_size,
+                     "mesh_scale": config.mesh_scale},
             "units": {"length": "H", "stress": "mu", "energy": "mu H^2", "H_m": config.block_size * 1e-3,
                       "mu_Pa": config.modulus},
             "timing": {"wall_s": time.perf_counter() - t0},

@@ -357,7 +357,7 @@ def transfer_state(old: CreaseModel, new: CreaseModel, scale: float, *, stretch:
     xc = max(d.fold_reference_length, new.domain.fold_reference_length)
     r2 = min(0.25, 0.45 * min(s, 1.0) * min(d.half_width, d.depth))
     r1 = min(3.0 * xc, 0.5 * r2)
-    ux_o, uy_o, p_o = old.state.components
+    ux_o, uy_o, p_o = old.state.components[:3]
 
     def crease_field(Q):
         """delta_old (x, y) and the pressure perturbation at reference points Q (clipped to the domain)."""
@@ -426,19 +426,21 @@ REFINE_FACTOR = 100.0  # C and T refined by this factor per mesh (1e4 at once fa
 
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
                  seed_stretch: float = 0.75, material: Material | None = None,
-                 domain: BlockDomain | None = None, model_class: type[CreaseModel] | None = None) -> CreaseModel:
+                 domain: BlockDomain | None = None, model_class: type[CreaseModel] | None = None,
+                 grading: FoldGrading | None = None) -> CreaseModel:
     """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
     to ``cusp_size`` and ``tip_size``. ``domain`` (its fold length replaced) and ``model_class`` give
-    another creased block (the bent block of ``crease.scenarios.bend``).
+    another creased block (the bent block of ``crease.scenarios.bend``), ``grading`` the other sizes of
+    the mesh (its sizes at C and T replaced).
 
     Every material is seeded as the neo-Hookean solid and carried to its own energy at K = 0 on the
     coarse mesh (one bordered solve, 1-2 s). Why: seeded directly, Mooney-Rivlin (C2 fraction 0.2) and
     the compressible solid at K = inf stall in the first step of the push onto the symmetry line
     (merit 1e-7 and 1e-2), where the elements at T are distorted most."""
     domain = replace(domain or BlockDomain(), fold_reference_length=fold_reference_length)
-    model = (model_class or CreaseModel)(domain, FoldGrading(tip_size=max(tip_size, COARSE_TIP),
-                                                             cusp_size=max(cusp_size, COARSE_CUSP)))
+    model = (model_class or CreaseModel)(domain, replace(grading or FoldGrading(), tip_size=max(tip_size, COARSE_TIP),
+                                                         cusp_size=max(cusp_size, COARSE_CUSP)))
     model.seed(seed_stretch, steps=SEED_STEPS)
     model.solve_equilibrium(first_step=FOLLOW_STEP, fine_step=FINE_FOLLOW_STEP)
     if material is not None and material != model.material:
@@ -462,7 +464,7 @@ def refine_crease(model: CreaseModel, cusp_size: float, tip_size: float | None =
         log.info("refining: C to %.3g X_C, T to %.3g X_C (on to %.3g and %.3g)", new_cusp, new_tip, cusp_size,
                  tip_size)
         try:
-            model = model.carried_to(mesh_options=FoldGrading(tip_size=new_tip, cusp_size=new_cusp))
+            model = model.carried_to(mesh_options=replace(mo, tip_size=new_tip, cusp_size=new_cusp))
         except ConvergenceError:
             if factor <= 10.0 * (1 + 1e-9):
                 raise
