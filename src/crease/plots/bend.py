@@ -39,10 +39,15 @@ def build_bend_figure(run: Path | str):
     ax_a.plot(L, eps, "o", label="bent branch: face strain where the crease of L is in equilibrium")
     Lf = np.linspace(0.0, 1.05 * L.max(), 100)
     if fit["crease_strain"] is not None:
-        ax_a.plot(Lf, fit["crease_strain"] + fit["linear"] * Lf + fit["quadratic"] * Lf**2, "r-", gid="fit-strain",
-                  label=f"eps_0 + a L + b L^2: crease strain eps_0 = {fit['crease_strain']:.5f}")
+        ax_a.plot(Lf, fit["crease_strain"] + Lf**2 / fit["c"] ** 2, "r-", gid="fit-strain",
+                  label=f"fold-length law 1 - lambda_0 + L^2 / (c^2 H): crease strain {fit['crease_strain']:.5f}, "
+                        f"c = {fit['c']:.3f}")
     else:
-        not_determined(ax_a, "eps_0 + a L + b L^2", fit.get("reason"))
+        not_determined(ax_a, "fold-length law", fit.get("reason"))
+    g = fit["gradient"]
+    if g.get("eps_0") is not None and not g.get("reason"):
+        ax_a.plot(Lf, g["eps_0"] + g["linear"] * Lf + g["quadratic"] * Lf**2, "r:", gid="fit-gradient",
+                  label=f"eps_0 + a L + b L^2: eps_0 = {g['eps_0']:.5f}, a = {g['linear']:.3f} / H")
     ax_a.plot(Lf, 1.0 - VANISHING_STRETCH + Lf**2 / BLOCK_LAW_C**2, "k--", lw=0.8,
               label=f"compressed block: 1 - lambda_0 + L^2 / (c^2 H), c = {BLOCK_LAW_C}")
     ax_a.set_xlabel("fold length L / H")

@@ -44,6 +44,18 @@ def bend_state(model: BendModel) -> dict:
     return rec
 
 
+def bent_branch(coarse: BendModel, fold_lengths):
+    """The bent creases of the fold lengths ``fold_lengths`` (H), each carried from the one before by the
+    block's secant on X_C: yields (model, ``bend_state`` record) per crease."""
+    for k, L in enumerate(fold_lengths, start=1):
+        log.info("step %d/%d: the bent crease of L = %.5g H", k, len(fold_lengths), L)
+        coarse = _secant(coarse, _fold_length, L, tol=1e-3 * L)
+        record = bend_state(coarse)
+        log.info("L = %.5g H: lambda_i = %.6f, face strain %.6f, theta = %.4f", record["fold_length"],
+                 coarse.stretch, record["face_strain"], coarse.end_rotation)
+        yield coarse, record
+
+
 def _dataset(records: list[dict], cfg: BendConfig):
     ds = records_to_dataset(records, cfg)
     extra = {
@@ -59,6 +71,13 @@ def _dataset(records: list[dict], cfg: BendConfig):
                     {"units": unit, "long_name": text})
     ds.attrs["half_length_H"] = cfg.half_length
     return ds
+
+
+def _spread(fit: dict) -> float | None:
+    g = fit["gradient"]
+    if fit["crease_strain"] is None or g.get("eps_0") is None or g.get("reason"):
+        return None
+    return abs(fit["crease_strain"] - g["eps_0"])
 
 
 def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) -> dict:
@@ -88,12 +107,8 @@ def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) 
             log.info("seeding the bent crease of X_C = %g H", SEED_REFERENCE_LENGTH)
             coarse = solve_crease(SEED_REFERENCE_LENGTH, material=config.solid, domain=domain,
                                   model_class=BendModel, grading=config.grading())
-        for k, L in enumerate(targets[len(records):], start=len(records) + 1):
-            log.info("step %d/%d: the bent crease of L = %.5g H", k, len(targets), L)
-            coarse = _secant(coarse, _fold_length, L, tol=1e-3 * L)
-            records.append(bend_state(coarse))
-            log.info("L = %.5g H: lambda_i = %.6f, face strain %.6f, theta = %.4f", records[-1]["fold_length"],
-                     coarse.stretch, records[-1]["face_strain"], coarse.end_rotation)
+        for coarse, record in bent_branch(coarse, targets[len(records):]):
+            records.append(record)
             job.checkpoint.save(len(records) - 1, records[-1], coarse.state_arrays(), {"steps": len(records)})
         log.info("refining C and T of the last crease to %g and %g X_C", config.cusp_size, config.tip_size)
         model = refine_crease(coarse, config.cusp_size, config.tip_size)
@@ -112,6 +127,8 @@ def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) 
             "material": config.material_summary(),
             "crease_strain": fits["crease_strain"]["crease_strain"],
             "crease_strain_reason": fits["crease_strain"].get("reason"),
+            # the extrapolation's dependence on its form: the fold-length law against eps_0 + a L + b L^2
+            "crease_strain_form_spread": _spread(fits["crease_strain"]),
             "definition": "crease_strain = 1 - l/W, the shortening over length of the inner face of the "
                           "uncreased bent block at the end rotation where the crease appears (L -> 0 along "
                           "the bent branch)",
