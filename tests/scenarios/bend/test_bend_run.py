@@ -19,7 +19,7 @@ from crease.scenarios.bend.model import BendModel
 from crease.scenarios.block.model import solve_crease
 
 #: |crease strain (second mesh) - crease strain (default mesh)| stays below this (measured: docs/bend.md)
-STRAIN_BOUND = 3e-4
+STRAIN_BOUND = 1e-4
 #: the last crease's face strain on the branch's mesh and refined at C and T agree to this
 REFINED_BOUND = 1e-4
 
