@@ -120,6 +120,13 @@ class BendModel(CreaseModel):
         self.vec[self.body.offset(3):] = 0.0
         self.set_stretch(stretch)
 
+    @classmethod
+    def from_arrays(cls, arrays, **kwargs) -> "BendModel":
+        """The model of ``state_arrays`` (``CreaseModel.from_arrays``) with its platen turned to its stretch."""
+        model = super().from_arrays(arrays, **kwargs)
+        model.set_stretch(model.stretch)
+        return model
+
     def uncreased_field(self, points: np.ndarray, stretch: float):
         return pure_bending(points, stretch, self.domain.depth, self.material)
 
