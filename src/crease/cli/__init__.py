@@ -90,6 +90,7 @@ SCENARIOS = {
     "fold": ("crease.scenarios.block.config:CreaseConfig", "crease.cli.fold"),
     "cycle": ("crease.scenarios.cycle.config:CycleConfig", "crease.cli.cycle"),
     "stability": ("crease.scenarios.stability.config:StabilityConfig", "crease.cli.stability"),
+    "bend": ("crease.scenarios.bend.config:BendConfig", "crease.cli.bend"),
     "reproduce": ("crease.reproduce.config:ReproduceConfig", "crease.cli.reproduce"),
     "study": ("crease.study.config:Study", "crease.cli.study"),
 }
@@ -153,7 +154,7 @@ _register()
 
 # the simulation commands (their groups: LAZY_GROUPS)
 _COMMANDS = ["crease.cli.furrow", "crease.cli.fold", "crease.cli.cycle", "crease.cli.stability",
-             "crease.cli.reproduce", "crease.cli.study"]
+             "crease.cli.bend", "crease.cli.reproduce", "crease.cli.study"]
 
 for _module in _COMMANDS:
     for _cmd in importlib.import_module(_module).app.registered_commands:
