@@ -11,6 +11,7 @@ import time
 from rich.console import Console
 
 from crease.cli.common import ProgressLog, progress_log
+from crease.scenarios.block.model import SEED_STEPS
 
 
 def test_fold_shows_progress_while_it_seeds(tmp_path):
@@ -28,7 +29,8 @@ def test_fold_shows_progress_while_it_seeds(tmp_path):
         proc.wait()
     seeds = [t for t, text in lines if text.startswith("seed:")]
     assert lines[0][1].startswith("seeding the crease"), lines
-    assert len(seeds) == 5 and "5/5 of the way" in [text for _, text in lines if text.startswith("seed:")][-1]
+    assert len(seeds) == SEED_STEPS
+    assert f"{SEED_STEPS}/{SEED_STEPS} of the way" in [text for _, text in lines if text.startswith("seed:")][-1]
     # the seeding takes about 10 s here (the whole fold about a minute): no silent stretch of it
     gaps = [b - a for (a, _), (b, _) in zip(lines, lines[1:])]
     assert max(gaps) < 0.5 * (lines[-1][0] - lines[0][0]) + 1.0, lines

@@ -14,7 +14,7 @@ import pytest
 from crease.analysis.bend import crease_strain_fit
 from crease.geometry.block import BlockDomain
 from crease.scenarios.bend.config import BendConfig
-from crease.scenarios.bend.job import SEED_REFERENCE_LENGTH, bent_branch, run_bend
+from crease.scenarios.bend.job import SEED_PATH, SEED_REFERENCE_LENGTH, bent_branch, run_bend
 from crease.scenarios.bend.model import BendModel
 from crease.scenarios.block.model import solve_crease
 
@@ -28,7 +28,7 @@ REFINED_BOUND = 1e-4
 def seed():
     cfg = BendConfig()
     return solve_crease(SEED_REFERENCE_LENGTH, domain=BlockDomain(half_width=cfg.half_length, depth=1.0),
-                        model_class=BendModel, grading=cfg.grading())
+                        model_class=BendModel, grading=cfg.grading(), **SEED_PATH)
 
 
 @pytest.fixture(scope="module")

@@ -32,6 +32,9 @@ KIND = "bend"
 #: there (X_C = 0.05 H: K is still -0.072 mu H^(1/2) at lambda_i = 0.645, where the fold cannot be
 #: followed further)
 SEED_REFERENCE_LENGTH = 0.01
+#: the path to the bent seed (``solve_crease``): the fold pushed in 5 steps, lambda_i followed in steps
+#: of 0.02 to K = 0.2 K_seed; with the block's (6, 0.05, 0.6) the bent fold is lost at lambda_i = 0.648
+SEED_PATH = dict(seed_steps=5, follow_step=0.02, approach=0.2)
 
 
 def bend_state(model: BendModel) -> dict:
@@ -106,7 +109,7 @@ def run_bend(config: BendConfig, out, *, threads: int = 2, force: bool = False) 
             records = []
             log.info("seeding the bent crease of X_C = %g H", SEED_REFERENCE_LENGTH)
             coarse = solve_crease(SEED_REFERENCE_LENGTH, material=config.solid, domain=domain,
-                                  model_class=BendModel, grading=config.grading())
+                                  model_class=BendModel, grading=config.grading(), **SEED_PATH)
         for coarse, record in bent_branch(coarse, targets[len(records):]):
             records.append(record)
             job.checkpoint.save(len(records) - 1, records[-1], coarse.state_arrays(), {"steps": len(records)})

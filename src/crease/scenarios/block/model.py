@@ -454,8 +454,11 @@ REFINE_AT_ONCE_BELOW = 0.005
 def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP, tip_size: float = COARSE_TIP,
                  seed_stretch: float = 0.75, material: Material | None = None,
                  domain: BlockDomain | None = None, model_class: type[CreaseModel] | None = None,
-                 grading: FoldGrading | None = None) -> CreaseModel:
-    """The equilibrium crease of reference fold length X_C (units of H): seed, follow lambda to K = 0
+                 grading: FoldGrading | None = None, seed_steps: int = SEED_STEPS,
+                 follow_step: float = FOLLOW_STEP, approach: float = 0.6) -> CreaseModel:
+    """The equilibrium crease of reference fold length X_C (units of H): seed (the fold pushed onto the
+    symmetry line in ``seed_steps`` steps), follow lambda (steps of ``follow_step``) until K is
+    ``approach`` times its seeded value, then solve K = 0
     on a mesh graded to ``COARSE_CUSP * X_C`` at C and ``COARSE_TIP * X_C`` at T, then ``refine_crease``
     to ``cusp_size`` and ``tip_size``. ``domain`` (its fold length replaced) and ``model_class`` give
     another creased block (the bent block of ``crease.scenarios.bend``), ``grading`` the other sizes of
@@ -468,8 +471,8 @@ def solve_crease(fold_reference_length: float, *, cusp_size: float = COARSE_CUSP
     domain = replace(domain or BlockDomain(), fold_reference_length=fold_reference_length)
     model = (model_class or CreaseModel)(domain, replace(grading or FoldGrading(), tip_size=max(tip_size, COARSE_TIP),
                                                          cusp_size=max(cusp_size, COARSE_CUSP)))
-    model.seed(seed_stretch, steps=SEED_STEPS)
-    model.solve_equilibrium(first_step=FOLLOW_STEP, fine_step=FINE_FOLLOW_STEP)
+    model.seed(seed_stretch, steps=seed_steps)
+    model.solve_equilibrium(first_step=follow_step, fine_step=FINE_FOLLOW_STEP, approach=approach)
     if material is not None and material != model.material:
         log.info("carrying the crease to %s", material)
         model = model.carried_to(material=material)
