@@ -26,6 +26,22 @@ def pytest_collection_modifyitems(config, items):
 
 
 @pytest.fixture
+def usage_error(tmp_path):
+    """``usage_error(command, args, name)``: ``crease COMMAND --out DIR ARGS`` exits with 2, its stderr one
+    line naming ``name``, and leaves no summary in DIR."""
+    def check(command: str, args: list[str], name: str) -> None:
+        out = tmp_path / "run"
+        proc = subprocess.run([sys.executable, "-m", "crease", command, "--out", str(out), *args],
+                              capture_output=True, text=True, timeout=60)
+        assert proc.returncode == 2, proc.stderr
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and name in lines[0], proc.stderr
+        assert not (out / "summary.json").exists()
+
+    return check
+
+
+@pytest.fixture
 def rng():
     return np.random.default_rng(20170613)
 

@@ -1,12 +1,7 @@
 """``crease cycle``: what it refuses, in one line, before anything is computed."""
 
-import subprocess
-import sys
 
 import pytest
-
-CREASE = [sys.executable, "-m", "crease"]
-
 
 @pytest.mark.parametrize("args, name", [
     # the crease breaks the axisymmetry (paper: essentially two-dimensional)
@@ -24,10 +19,5 @@ CREASE = [sys.executable, "-m", "crease"]
     (["--mooney-fraction", "0.2"], "--mooney-fraction"),
     (["--threads", "0"], "--threads"),
 ])
-def test_bad_input_is_one_line_error(tmp_path, args, name):
-    out = tmp_path / "run"
-    proc = subprocess.run(CREASE + ["cycle", "--out", str(out)] + args, capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and name in lines[0], proc.stderr
-    assert not (out / "summary.json").exists()
+def test_bad_input_is_one_line_error(usage_error, args, name):
+    usage_error("cycle", args, name)

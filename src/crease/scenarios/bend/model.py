@@ -30,6 +30,7 @@ import logging
 import ngsolve as ngs
 import numpy as np
 
+from crease.errors import ConvergenceError
 from crease.fe.energy import deformed_line_element
 from crease.fe.materials import Material, NeoHookean
 from crease.fe.newton import Border
@@ -146,7 +147,7 @@ class BendModel(CreaseModel):
         self.set_stretch(stretch)
         try:
             return self.newton.solve()
-        except Exception:
+        except ConvergenceError:
             self.vec[:] = saved
             self.set_stretch(old)
             raise
