@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import os
 import platform
 import sys
@@ -24,13 +25,18 @@ HERE = Path(__file__).resolve().parent
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", type=Path, default=HERE / "results.json")
-    ap.add_argument("--only", nargs="*", help="benchmark module names (e.g. bench_furrow)")
+    ap.add_argument("--only", nargs="*",
+                    help="benchmark module names (e.g. bench_furrow); the others' entries in --out are kept")
     args = ap.parse_args()
 
     from crease.io import versions, write_json_atomic
 
     results: dict = {"machine": {"cpus": os.cpu_count(), "platform": platform.platform()},
                      "versions": versions(), "benchmarks": {}}
+    if args.only and args.out.is_file():  # keep the entries of the benchmarks not run now
+        old = json.loads(args.out.read_text())
+        results["benchmarks"] = old.get("benchmarks", {})
+        results["load_average"] = old.get("load_average", {})
     for path in sorted(HERE.glob("bench_*.py")):
         if args.only and path.stem not in args.only:
             continue
