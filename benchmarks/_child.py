@@ -2,13 +2,14 @@
 
 ``measure(module, case, args)`` starts ``python benchmarks/<module>.py --child CASE [ARGS...]`` in a new
 process (imports included, nothing cached from another case), reads the JSON the child prints last and
-adds the child's process wall time and peak resident memory (``os.wait4``: that process alone), and the
+adds the child's process wall time and peak resident memory (its ``VmHWM``: that process alone), and the
 machine's load average when it ended. Each benchmark module's ``child(case, args)`` does the work;
 ``run_process`` measures any other command the same way (the peer baseline).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import subprocess
@@ -19,9 +20,23 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
+def _vm_hwm_mb(pid: int | str = "self") -> float | None:
+    """The peak resident memory of process ``pid`` (``VmHWM`` of /proc/PID/status, MB), None once it has
+    exited. (Not ``ru_maxrss``: Linux carries the parent's resident size at the fork into the child's,
+    so a benchmark started from a large process would report the parent's size.)"""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return None
+
+
 def run_process(cmd: list[str], *, env: dict | None = None, timeout: float = 3600.0) -> dict:
-    """Run ``cmd``; its stdout, stderr, exit code, wall time and peak resident memory (``os.wait4``:
-    that process alone, MB)."""
+    """Run ``cmd``; its stdout, stderr, exit code, wall time and peak resident memory (that process
+    alone, MB: its ``VmHWM``, read as it runs)."""
     import tempfile
 
     full_env = dict(os.environ, MPLBACKEND="agg", **(env or {}))
@@ -29,13 +44,15 @@ def run_process(cmd: list[str], *, env: dict | None = None, timeout: float = 360
         t = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=fo, stderr=fe, env=full_env, text=True)
         deadline = time.monotonic() + timeout
+        peak = 0.0
         while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            peak = max(peak, _vm_hwm_mb(proc.pid) or 0.0)  # monotone while it runs; gone once it exits
+            pid, status, _ = os.wait4(proc.pid, os.WNOHANG)
             if pid:
                 break
             if time.monotonic() > deadline:
                 proc.kill()
-                pid, status, usage = os.wait4(proc.pid, 0)
+                pid, status, _ = os.wait4(proc.pid, 0)
                 break
             time.sleep(0.05)
         wall = time.perf_counter() - t
@@ -44,7 +61,7 @@ def run_process(cmd: list[str], *, env: dict | None = None, timeout: float = 360
         fe.seek(0)
         out, err = fo.read(), fe.read()
     return {"stdout": out, "stderr": err, "returncode": proc.returncode, "process_wall_s": wall,
-            "peak_rss_mb": usage.ru_maxrss / 1024.0, "load_1min": os.getloadavg()[0],
+            "peak_rss_mb": peak, "load_1min": os.getloadavg()[0],
             "timed_out": time.monotonic() > deadline}
 
 
@@ -66,10 +83,8 @@ def measure(module: str, case: str, args: list[str] | None = None, *, env: dict 
 
 
 def peak_rss_mb() -> float:
-    """This process's peak resident memory so far (MB)."""
-    import resource
-
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    """This process's peak resident memory so far (MB, ``VmHWM``)."""
+    return _vm_hwm_mb() or 0.0
 
 
 def child_main(run_child) -> None:
@@ -78,6 +93,17 @@ def child_main(run_child) -> None:
     i = sys.argv.index("--child")
     case, args = sys.argv[i + 1], sys.argv[i + 2:]
     print(json.dumps(run_child(case, args)), flush=True)
+
+
+@contextlib.contextmanager
+def one_busy_process():
+    """One other busy process on the machine while the block runs (``yes > /dev/null``)."""
+    busy = subprocess.Popen(["yes"], stdout=subprocess.DEVNULL)
+    try:
+        yield
+    finally:
+        busy.kill()
+        busy.wait()
 
 
 def median(values):

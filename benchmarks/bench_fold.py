@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _child import child_main, measure, power_law, tangent_timings  # noqa: E402
+from _child import child_main, measure, peak_rss_mb, power_law, tangent_timings  # noqa: E402
 
 CASES = {"fold_L80": dict(fold_length=1.0 / 80), "fold_L160": dict(fold_length=1.0 / 160), "fold_default": {}}
 TARGET_S = 40.0
@@ -83,12 +83,13 @@ def child(name: str, args: list[str]) -> dict:
         except ConvergenceError as exc:
             return {**out, "wall_s": time.perf_counter() - t, "passed": False, "error": str(exc)}
     wall = time.perf_counter() - t
+    run_rss = peak_rss_mb()  # the run's own peak, before the reference factorisation below
     fits = summary["fits"]
     tim = {k: sum(m.newton.timing.get(k, 0.0) for m in models)
            for k in ("assembly", "factorisation", "solve", "residual", "factorisations")}
     solver = tim["assembly"] + tim["factorisation"] + tim["solve"] + tim["residual"]
     out.update(
-        wall_s=wall, dofs=summary["mesh"]["dofs"], meshes=len(models),
+        wall_s=wall, run_peak_rss_mb=run_rss, dofs=summary["mesh"]["dofs"], meshes=len(models),
         mesh_s=sum(m.mesh_time for m in models), newton_solves=solves["solves"],
         newton_iterations=solves["iterations"], **{f"{k}_s" if k != "factorisations" else k: v
                                                    for k, v in tim.items()},
@@ -121,7 +122,7 @@ def run(names=None) -> dict:
         dofs = [r["dofs"] for r in rows]
         out["dof_scaling"] = {"wall_s": power_law(dofs, [r["wall_s"] for r in rows]),
                               "newton_s_per_iteration": power_law(dofs, [r["newton_s_per_iteration"] for r in rows]),
-                              "peak_rss_mb": power_law(dofs, [r["peak_rss_mb"] for r in rows])}
+                              "run_peak_rss_mb": power_law(dofs, [r["run_peak_rss_mb"] for r in rows])}
     return out
 
 

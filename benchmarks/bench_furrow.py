@@ -12,7 +12,8 @@ of issue 18 (``fig2-plane --final-volume 0.8``: S, M, L, 4.7k / 20k / 79k DOFs).
   the fastest direct solver NGSolve ships (UMFPACK; ``sparsecholesky`` is timed too and reported
   unusable when it returns non-finite values on this indefinite saddle-point matrix), measured on the
   same mesh at V/V0 = 0.98 (median of three);
-* the peak resident memory of the process, and a fit of time ~ DOFs^p (and memory ~ DOFs^q) over S, M, L;
+* the peak resident memory of the process and of the run alone (before the tangent reference), and a
+  fit of time ~ DOFs^p (and memory ~ DOFs^q) over S, M, L;
 * the physics: the final d/ell and kappa*ell.
 
 Targets (issue 18, 2 cores): stability monitor <= 10 % of a run; fits and figures < 2 s; time per
@@ -29,7 +30,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _child import child_main, measure, power_law, tangent_timings  # noqa: E402
+from _child import child_main, measure, peak_rss_mb, power_law, tangent_timings  # noqa: E402
 
 #: issue 18's mesh sizes, crease's options (the peer baseline's are in bench_peer)
 SIZES = {
@@ -85,13 +86,15 @@ def child(name: str, args: list[str]) -> dict:
 
     imports = time.perf_counter() - t0
     cfg = config(name)
+    threads = int(args[args.index("--threads") + 1]) if "--threads" in args else 2  # the CLI's default
     with tempfile.TemporaryDirectory(prefix="crease-bench-") as tmp:
-        res = run_furrow(cfg, Path(tmp) / name, progress=False)
+        res = run_furrow(cfg, Path(tmp) / name, progress=False, threads=threads)
     s, t = res.summary, res.summary["timing"]
     solver = t["assembly"] + t["factorisation"] + t.get("solve", 0.0) + t["residual"]
     its = max(int(t["newton_iterations"]), 1)
     out = {
         "wall_s": t["wall_s"], "imports_s": imports, "dofs": s["mesh"]["dofs"], "steps": s["steps"],
+        "run_peak_rss_mb": peak_rss_mb(),  # the run's own, before the tangent reference below
         "newton_iterations": t["newton_iterations"], "factorisations": t.get("factorisations"),
         "mesh_s": t["mesh_s"], "assembly_s": t["assembly"], "factorisation_s": t["factorisation"],
         "solve_s": t.get("solve"), "residual_s": t["residual"], "stability_s": t.get("stability", 0.0),
@@ -130,7 +133,7 @@ def scaling(results: dict) -> dict:
     return {"wall_s": power_law(dofs, [r["wall_s"] for r in rows]),
             "process_wall_s": power_law(dofs, [r["process_wall_s"] for r in rows]),
             "newton_s_per_iteration": power_law(dofs, [r["newton_s_per_iteration"] for r in rows]),
-            "peak_rss_mb": power_law(dofs, [r["peak_rss_mb"] for r in rows])}
+            "run_peak_rss_mb": power_law(dofs, [r["run_peak_rss_mb"] for r in rows])}
 
 
 def run(names=None) -> dict:

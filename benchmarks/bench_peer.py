@@ -27,7 +27,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _child import measure, median, run_process  # noqa: E402
+from _child import measure, median, one_busy_process, run_process  # noqa: E402
 
 PEER_ARGS = {"S": ["--h-max", "0.72"], "M": ["--h-max", "0.21"], "L": ["--h-max", "0.1"]}
 # the baseline stops at the first step whose area fraction is below this (0.8 after round-off)
@@ -127,13 +127,9 @@ def run() -> dict:
     out: dict = {"quiet": {}, "busy": {}}
     for size in sizes:
         out["quiet"][size] = compare(py, script, size, repeats if size != "L" else 1)
-    busy = subprocess.Popen(["yes"], stdout=subprocess.DEVNULL)
-    try:
+    with one_busy_process():
         for size in sizes:
             out["busy"][size] = compare(py, script, size, 1)
-    finally:
-        busy.kill()
-        busy.wait()
     return out
 
 

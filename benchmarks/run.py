@@ -40,12 +40,12 @@ def main() -> None:
     for path in sorted(HERE.glob("bench_*.py")):
         if args.only and path.stem not in args.only:
             continue
-        spec = importlib.util.spec_from_file_location(path.stem, path)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
         t = time.perf_counter()
         load_before = os.getloadavg()
         try:
+            spec = importlib.util.spec_from_file_location(path.stem, path)
+            mod = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(mod)
             results["benchmarks"][path.stem] = mod.run()
         except Exception as exc:  # keep the other benchmarks
             results["benchmarks"][path.stem] = {"error": f"{type(exc).__name__}: {exc}",
