@@ -29,6 +29,8 @@ def block_units(ds: xr.Dataset) -> xr.Dataset:
     for name in ("energy", "energy_difference"):
         out[name] = ds[name] / (mu * H**2)
     out["edge_intensity"] = ds["edge_intensity"] / (mu * np.sqrt(H))
+    if "release_rate" in ds:
+        out["release_rate"] = ds["release_rate"] / (mu * H)
     return out
 
 

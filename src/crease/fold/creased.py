@@ -24,11 +24,18 @@ from crease.fe.newton import Border
 
 log = logging.getLogger(__name__)
 
+#: relative tolerance of the adhesive balance -G_C = w (the domain integral's own spread over its rings
+#: is about 1e-4, docs/adhesion.md)
+ADHESION_RTOL = 1e-3
+
 
 class CreasedBody:
     """The fold of a creased model (see the module docstring)."""
 
     last_solve: dict | None = None  # the report of the last K = 0 solve
+    #: work of adhesion w of the faces in contact (mu H; per unit undeformed area of the interface): the
+    #: end of contact is the Signorini one (K = 0) when 0, the adhesive balance (``solve_adhesion``) else
+    adhesion: float = 0.0
 
     @property
     def ndof(self) -> int:
@@ -62,6 +69,51 @@ class CreasedBody:
         self.vec[fx] = target[fx]
         self.newton.set_fixed(fx)
         return fx
+
+    def solve_contact_end(self) -> dict:
+        """Equilibrium with the fold held and its end C free: ``solve_fold`` at K = 0 without adhesion,
+        ``solve_adhesion`` with it."""
+        if self.adhesion == 0.0:
+            return self.solve_fold(intensity_target=0.0)
+        return self.solve_adhesion(self.adhesion)
+
+    def solve_adhesion(self, adhesion: float, *, rtol: float = ADHESION_RTOL, max_solves: int = 8) -> dict:
+        r"""The adhesive end of contact: ``solve_fold`` at the edge intensity K < 0 (tension at C) at which
+        the energy that a receding contact releases balances the work of adhesion, -G_C = w
+        (``crease.fold.observables.edge_release_rate``; w in mu H, per unit undeformed area of the
+        interface). G_C = -c K^2: K = -sqrt(w / c), c measured on each solve (pi/2, the small-strain
+        value of an incompressible solid, first), until |G_C + w| <= ``rtol`` w. Raises ConvergenceError."""
+        from crease.fold.observables import edge_release_rate
+
+        if not adhesion > 0:
+            raise ValueError(f"solve_adhesion: the adhesion must be > 0 (got {adhesion})")
+        c, g = math.pi / 2, math.nan
+        for _ in range(max_solves):
+            k = -math.sqrt(adhesion / c)
+            report = self.solve_fold(intensity_target=k)
+            g = edge_release_rate(self)
+            if abs(g + adhesion) <= rtol * adhesion:
+                report.update(intensity_target=k, release_rate=g)
+                return report
+            if not g < 0:
+                break
+            c = -g / (k * k)
+        raise ConvergenceError(f"adhesion: G_C = {g:.4g} mu H where -w = {-adhesion:.4g} after {max_solves} solves",
+                               reason="fold solve")
+
+    def _solve_held_at(self, load: float, get_load: Callable[[], float],
+                       set_load: Callable[[float], None]) -> dict:
+        """The fold held (bilateral), the load moved to ``load`` and solved; the state and the load
+        restored if Newton fails (ConvergenceError re-raised)."""
+        self.newton.set_fixed(self._fold_fixed())
+        saved, old = self.vec.copy(), get_load()
+        set_load(load)
+        try:
+            return self.newton.solve()
+        except ConvergenceError:
+            self.vec[:] = saved
+            set_load(old)
+            raise
 
     def _push_fold_onto_axis(self, tip_displacement: float, steps: int,
                              progress: Callable[[int, int], None] | None = None) -> np.ndarray:

@@ -143,6 +143,47 @@ def edge_intensity_functional(model, *, window: tuple[float, float] = (3.0, 0.2)
     return model.contact.traction_functional_of_nodes(weights)
 
 
+def edge_release_rate(model, *, inner: float = 0.05, outer: float = 0.4) -> float:
+    r"""G_C = -dE/dX_C at fixed load: the energy released per unit reference advance of C along the
+    surface (the contact grown), whole body, units mu H (energy per unit depth and reference length).
+
+    The equivalent domain integral of the configurational (Eshelby) stress Sigma = W I - F^T P of the
+    mixed density W (P = dW/dF, NGSolve's symbolic derivative),
+    :math:`G_C = -\int \Sigma_{1J}\, \partial_J q \, dA`, with q = 1 within ``inner`` X_C of C, 0 beyond
+    ``outer`` X_C (a cosine between, interpolated in P2). The faces add nothing: the free one is
+    traction-free, and on the frictionless fold the traction is normal to the symmetry line while
+    F e_X runs along it. Bilateral contact grown can only raise the energy, so G_C <= 0; G_C = -c K^2
+    with K the edge intensity, 0 at the Signorini end (K = 0). Plane strain only.
+    """
+    import math
+
+    import ngsolve as ngs
+
+    from crease.fe.kinematics import in_plane_gradient, invariants, measure_weight
+    from crease.fe.materials import mixed_energy_density
+
+    body = model.body
+    if body.geometry != "plane":
+        raise ValueError("edge_release_rate: plane strain only")
+    if not 0 < inner < outer < 1:
+        raise ValueError(f"edge_release_rate: need 0 < inner < outer < 1 (got {inner:g}, {outer:g})")
+    ux, uy, p = model.state.components[:3]
+    F = in_plane_gradient(ux, uy)
+    W = mixed_energy_density(body.material, *invariants(F, ngs.CF(1.0)), p)
+    P = W.Diff(F)
+    xc = model.fold_reference_length
+    r1, r2 = inner * xc, outer * xc
+    r = ngs.sqrt((ngs.x - xc) ** 2 + (ngs.y - model.surface_height) ** 2)
+    q = ngs.IfPos(r1 - r, 1.0, ngs.IfPos(r - r2, 0.0, 0.5 * (1.0 + ngs.cos(math.pi * (r - r1) / (r2 - r1)))))
+    qh = ngs.GridFunction(ngs.H1(model.mesh, order=2))
+    qh.Set(q)
+    gq = ngs.grad(qh)
+    FtP = F.trans * P
+    sigma_1 = (W - FtP[0, 0], -FtP[0, 1])  # the first row of Sigma
+    integrand = -(sigma_1[0] * gq[0] + sigma_1[1] * gq[1]) * measure_weight("plane")
+    return float(ngs.Integrate(integrand, model.mesh, order=8))
+
+
 @dataclass
 class TipFields:
     """Stretches and pressure of the computed state along a ray from T, against (SP).

@@ -30,7 +30,6 @@ import logging
 import ngsolve as ngs
 import numpy as np
 
-from crease.errors import ConvergenceError
 from crease.fe.energy import deformed_line_element
 from crease.fe.materials import Material, NeoHookean
 from crease.fe.newton import Border
@@ -142,15 +141,7 @@ class BendModel(CreaseModel):
     def follow_stretch(self, stretch: float):
         """Turn the end platen to ``stretch`` with the fold held and solve (the state restored if Newton
         fails)."""
-        self.newton.set_fixed(self._fold_fixed())
-        saved, old = self.vec.copy(), self.stretch
-        self.set_stretch(stretch)
-        try:
-            return self.newton.solve()
-        except ConvergenceError:
-            self.vec[:] = saved
-            self.set_stretch(old)
-            raise
+        return self._solve_held_at(stretch, lambda: self.stretch, self.set_stretch)
 
     def load_gradient(self, h: float = 1e-6) -> np.ndarray:
         """dR/dlambda_i at the state (central difference: the platen's angle and pivot)."""

@@ -31,6 +31,8 @@ class CreaseConfig(MaterialChoice):
         None, "START STOP N: a sweep of N creases along the branch, lambda from START to STOP")
     tip_size: float = param(1e-6, "element size at the fold tip T", unit="X_C", ge=1e-9, le=0.1)
     cusp_size: float = param(1e-6, "element size at C, the end of the contact", unit="X_C", ge=1e-9, le=0.1)
+    adhesion: float = param(0.0, "work of adhesion w of the faces in contact, per unit undeformed area of the "
+                            "interface (0: no adhesion, the end of contact where K = 0)", unit="mu H", ge=0, le=1)
     block_size: float = param(10.0, "block size H: the length scale of branch.nc and the fields (the "
                               "crease has none of its own)", unit="mm", gt=0)
     modulus: float = param(1000.0, "shear modulus mu: the stress scale of branch.nc and the fields",

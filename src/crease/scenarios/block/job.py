@@ -19,7 +19,7 @@ import xarray as xr
 from crease import io
 from crease.errors import ConvergenceError
 from crease.job import Job
-from crease.fold.observables import edge_intensity, fold_observables, tip_fields
+from crease.fold.observables import edge_intensity, edge_release_rate, fold_observables, tip_fields
 from crease.scenarios.block.config import VANISHING_STRETCH, CreaseConfig
 from crease.scenarios.block.model import CreaseModel, refine_crease, rescaled_crease, solve_crease
 
@@ -67,6 +67,7 @@ def crease_state(model: CreaseModel) -> dict:
         "fold_reference_length": model.domain.fold_reference_length,
         "energy": model.energy(), "energy_difference": model.energy_difference(),
         "y_T": ob.y_T, "y_C": ob.y_C, "edge_intensity": edge_intensity(model),
+        "release_rate": edge_release_rate(model),
         "max_penetration": metrics.max_penetration, "max_tension": metrics.max_tension,
         "complementarity": metrics.complementarity, "active_vertices": metrics.active_vertices,
         "dofs": model.ndof,
@@ -154,6 +155,8 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
         "y_C": (col("y_C", H), "m", "deformed height of C (the end of the contact) on the symmetry line"),
         "edge_intensity": (col("edge_intensity", mu * np.sqrt(H)), "Pa m^(1/2)",
                            "intensity K of the s^-1/2 traction at C (0 at the equilibrium crease)"),
+        "release_rate": (col("release_rate", mu * H), "J/m^2",
+                         "G_C = -dE/dX_C: energy released per unit reference advance of C (-w with adhesion w)"),
         "max_penetration": (col("max_penetration", H), "m", "largest penetration of the symmetry line"),
         "max_tension": (col("max_tension", mu), "Pa", "largest tensile contact traction"),
         "complementarity": (col("complementarity"), "1", "max |min(gap / X_C, traction / mu)|"),
@@ -209,11 +212,16 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
         resumed = job.resume()
         if resumed is not None:
             records, coarse = resumed.records, CreaseModel.from_arrays(resumed.state, material=config.solid)
+            coarse.adhesion = config.adhesion
             log.info("resuming the sweep after %d finished step(s)", len(records))
         else:
             records = []
             log.info("seeding the crease of X_C = %g H", SEED_REFERENCE_LENGTH)
             coarse = solve_crease(SEED_REFERENCE_LENGTH, seed_stretch=config.seed_stretch, material=config.solid)
+            if config.adhesion:
+                log.info("the adhesive end of contact: w = %g mu H", config.adhesion)
+                coarse.adhesion = config.adhesion
+                coarse.solve_contact_end()
         model = None
         for k, (name, value, target, tol) in enumerate(targets[len(records):], start=len(records) + 1):
             log.info("step %d/%d: the crease at %s = %.5g", k, len(targets), name, target)
@@ -241,6 +249,8 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
         summary = {
             "kind": KIND,
             "material": config.material_summary(),
+            "adhesion": config.adhesion,
+            "edge": {"intensity": float(last.edge_intensity), "release_rate": float(last.release_rate)},
             "stretch": float(last.stretch), "fold_length": float(last.fold_length),
             "energy_difference": float(last.energy_difference),
             "fits": fits,

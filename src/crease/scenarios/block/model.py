@@ -253,8 +253,8 @@ class CreaseModel(CreasedBody):
     def solve_equilibrium(self, *, first_step: float = 0.01, fine_below: float = 0.66,
                           fine_step: float = 0.0025, approach: float = 0.6) -> dict:
         """From a seeded fold (K < 0), follow lambda down until K has risen to ``approach`` times its
-        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_fold``); if
-        that bordered solve fails from there, the path goes on to half that K first.
+        seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_contact_end``:
+        the adhesive balance instead with ``adhesion``); if that bordered solve fails from there, the path goes on to half that K first.
 
         Why in two stages (docs/crease.md): ``K = 0`` is far from the seed (K = -0.12 at 0.75 for
         X_C = 0.05 H), and the bordered solve from there stalls; following lambda with the tangent
@@ -287,7 +287,7 @@ class CreaseModel(CreasedBody):
             log.info("fold path: solving K = 0 with lambda unknown from lambda = %.5f", lam)
             backup = self.vec.copy()
             try:
-                return self.solve_fold(intensity_target=0.0)
+                return self.solve_contact_end()
             except ConvergenceError:
                 if k >= 0.0 or approach < 0.1:
                     raise
@@ -307,7 +307,7 @@ class CreaseModel(CreasedBody):
                    material: Material | None = None, variants: int = 3) -> "CreaseModel":
         """A model on a new mesh (finer at C, or for another fold length), or of another ``material``,
         whose state is this one carried over by the similarity map (``transfer_state``) and solved again
-        for ``K = 0``.
+        for its end of contact (``solve_contact_end``: K = 0, or the adhesive balance).
 
         With ``stretch_guess`` the carried state is also compressed homogeneously to that stretch
         (``transfer_state``). Why: at the old lambda a smaller crease has K != 0, and the singular
@@ -322,10 +322,11 @@ class CreaseModel(CreasedBody):
 
         def build(variant):
             new = type(self)(domain, variant, material, self.options)
+            new.adhesion = self.adhesion
             transfer_state(self, new, scale, stretch=stretch_guess)
             # straight to the bordered solve: a Newton solve at fixed lambda first stalls at C whenever
             # the guessed lambda leaves K != 0 (X_C 0.0194 -> 0.0174 H: residual stuck at 9e-6 at C)
-            new.solve_fold(intensity_target=0.0)
+            new.solve_contact_end()
             return new
 
         return solved_on_a_mesh(mesh_variants(mesh_options, variants), build,

@@ -119,17 +119,7 @@ class InclusionCrease(CreasedBody):
 
     def follow_volume(self, fraction: float):
         """The fold held (bilateral), the volume moved to ``fraction`` V0 and solved."""
-        fx = self._fold_fixed()
-        self.newton.set_fixed(fx)
-        backup = self.vec.copy()
-        old = self.volume_fraction
-        self.set_volume_fraction(fraction)
-        try:
-            return self.newton.solve()
-        except ConvergenceError:
-            self.vec[:] = backup
-            self.set_volume_fraction(old)
-            raise
+        return self._solve_held_at(fraction, lambda: self.volume_fraction, self.set_volume_fraction)
 
     def solve_fold(self, *, intensity_target: float = 0.0) -> dict:
         """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``K = intensity_target``
