@@ -143,8 +143,11 @@ class CycleRun:
 
     def save_crease(self, rec: CycleRecord, *, in_cycle: bool) -> None:
         self.history = self.walk.history[-2:]
+        self.save(rec, in_cycle=in_cycle, state=self._crease_state())
+
+    def _crease_state(self) -> dict[str, np.ndarray]:
         c = self.crease
-        self.save(rec, in_cycle=in_cycle, state={"vec": c.vec.copy(), "volume": np.array(c.model.v_target.Get())})
+        return {"vec": c.vec.copy(), "volume": np.array(c.model.v_target.Get())}
 
     def restore(self, res) -> None:
         """Go on from the checkpoint ``res`` (``crease.job.Resume``)."""
@@ -189,8 +192,11 @@ class CycleRun:
             except ConvergenceError as exc:
                 if phase in ("furrow", "return"):
                     raise
-                self.stop = {"reason": "crease_failure", "message": f"{phase}: {exc}"}
-                self.phase = "done"
+                if phase == "deflate":  # beyond V_b the crease branch is shown only: the loop goes on
+                    self._end_deflation(exc)
+                else:
+                    self.stop = {"reason": "crease_failure", "message": f"{phase}: {exc}"}
+                    self.phase = "done"
             key = f"{phase}_s"
             self.timing[key] = self.timing.get(key, 0.0) + time.perf_counter() - t
 
@@ -293,6 +299,23 @@ class CycleRun:
 
     _jump = _deflate
 
+    def _end_deflation(self, exc: ConvergenceError) -> None:
+        """End the deflation beyond V_b, whose next crease failed, at the last crease recorded, and
+        re-inflate from it (``transition["deflation_end"]``). A failed ``grow`` leaves that crease as it was
+        (``carried_to`` solves a new model on its own mesh); the walk may have moved on to a crease of a
+        halved step, which is no record, so it is set back. Its checkpoint step is written again with the
+        new phase."""
+        c, rec = self.crease, self.records[-1]
+        self.transition["deflation_end"] = {
+            "volume_fraction": rec.volume_fraction, "fold_reference_length": rec.fold_reference_length,
+            "reason": " ".join(str(exc).split())}
+        self.say(f"the deflation on the crease branch ends at V/V0 = {rec.volume_fraction:.5f}, "
+                 f"X_C = {rec.fold_reference_length:.5g} ell (the next crease did not converge); re-inflating")
+        self.walk.crease, self.walk.history = c, list(self.history)
+        self.phase = "inflate"
+        self.job.checkpoint.save(self.step - 1, {**rec.to_dict(), "in_cycle": True}, self._crease_state(),
+                                 self.controller())
+
     def _inflate(self) -> None:
         """5. Re-inflate on the crease branch (X_C shrinking) until L < ``min_fold_length``."""
         self.crease = self.walk.shrink()
@@ -312,6 +335,7 @@ class CycleRun:
                 self.phase = "deflate"
         if self.phase == "deflate" and in_cycle and v <= cfg.final_volume:
             self.phase = "inflate"
+            tr["deflation_end"] = None  # reached final_volume
             self.walk.history = self.walk.history[-2:]
         elif self.phase == "inflate" and rec.fold_length <= cfg.min_fold_length:
             self.phase = "return"
