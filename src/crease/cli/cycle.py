@@ -21,6 +21,9 @@ def report(summary: dict, out) -> None:
     typer.echo(f"stop: {summary['stop_reason']} ({summary['stop_message']})")
     typer.echo(f"d_b/ell = {num('d_b')}, d_M/ell = {num('d_maxwell')}, d0/ell = {num('d0')}; fold length at "
                f"d_b {num('fold_length_at_db')} ell; {summary['steps']} states, {summary['timing']['wall_s']:.0f} s")
+    if (end := t.get("deflation_end")) is not None:
+        typer.echo(f"the crease's deflation ended at V/V0 = {end['volume_fraction']:.5g}, X_C = "
+                   f"{end['fold_reference_length']:.5g} ell, before --final-volume: {end['reason']}")
     typer.echo(f"results: {out}/ (summary.json, branch.nc, figures/cycle.png)")
 
 

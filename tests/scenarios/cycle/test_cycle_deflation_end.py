@@ -168,7 +168,7 @@ def test_a_deflation_that_reaches_the_final_volume_has_no_end_record(make_run):
     run = make_run.start({})
     run.run()
     assert run.stop["reason"] == "complete"
-    assert run.transition["deflation_end"] is None
+    assert "deflation_end" not in run.transition
     assert min(r.volume_fraction for r in run.records) <= make_run.cfg.final_volume
 
 

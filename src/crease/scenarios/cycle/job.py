@@ -335,7 +335,6 @@ class CycleRun:
                 self.phase = "deflate"
         if self.phase == "deflate" and in_cycle and v <= cfg.final_volume:
             self.phase = "inflate"
-            tr["deflation_end"] = None  # reached final_volume
             self.walk.history = self.walk.history[-2:]
         elif self.phase == "inflate" and rec.fold_length <= cfg.min_fold_length:
             self.phase = "return"

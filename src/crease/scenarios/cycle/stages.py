@@ -6,7 +6,8 @@
    still less compressed than the creasing threshold, its volume found by K = 0.
 3. ``crease_jump``: the crease of the same V as the furrow's end (the fold grown until V falls to V_b):
    the state the furrow snaps to at d_b; its fold length is the fold length at nucleation.
-4. ``crease_deflate``: deflate further on the crease branch (X_C growing) to ``final_volume``.
+4. ``crease_deflate``: deflate further on the crease branch (X_C growing) to ``final_volume``, or to the
+   last crease that converges.
 5. ``crease_inflate``: re-inflate on the crease branch (X_C shrinking, the similarity map carrying each
    crease to the next) until L < ``min_fold_length``; the fold-length law gives d0 where L vanishes.
 6. ``furrow_return``: the furrow at the volume where the fold vanished (its tip radius jumps from 0 to a
