@@ -94,3 +94,19 @@ def test_a_point_refused_on_its_worker_is_a_failed_record(tmp_path, scenario, va
     rec = run_point(scenario, values, str(tmp_path / "point"), 1)
     assert rec["status"] == "failed" and rec["reason"].startswith(message) and "\n" not in rec["reason"]
     assert not (tmp_path / "point").exists()
+
+
+def test_a_summary_number_named_as_a_parameter_is_kept_beside_it(tmp_path):
+    """A fold study over fold-length: the requested fold length is the coordinate, the computed one
+    (the summary's fold_length, another number) the variable summary_fold_length."""
+    from crease.study.dataset import study_dataset
+    from crease.study.runner import PointState
+
+    study = Study.from_dict({"scenario": "fold", "parameters": {"fold-length": [0.01, 0.02]}})
+    states = [PointState(point=p, path=tmp_path / p.name, status="done") for p in study.points()]
+    summaries = {st.point.name: {"fold_length": 1.001 * v, "stretch": 0.64}
+                 for st, v in zip(states, (0.01, 0.02))}
+    ds = study_dataset(study, states, summaries)
+    assert list(ds["fold_length"].values) == [0.01, 0.02]
+    assert list(ds["summary_fold_length"].values) == pytest.approx([0.01001, 0.02002])
+    assert list(ds["stretch"].values) == [0.64, 0.64]

@@ -102,6 +102,7 @@ def study_dataset(study: Study, states: list, summaries: dict[str, dict]) -> xr.
     def grid(values: list, dtype) -> np.ndarray:
         return np.array(values, dtype=dtype).reshape(shape)
 
+    coords = _coords(study)
     data: dict[str, Any] = {
         "status": (dims, grid([st.status for st in states], object),
                    {"long_name": "state of the point: done, failed or pending (not run to its end)"}),
@@ -130,8 +131,9 @@ def study_dataset(study: Study, states: list, summaries: dict[str, dict]) -> xr.
         else:
             values = grid(["" if v is None else str(v) for v in col], object)
         name = path.replace(".", "_")
-        data["summary_" + name if name in data else name] = (dims, values, attrs)
-    ds = xr.Dataset(data, coords=_coords(study))
+        # a number named as a parameter (the fold's fold_length, as computed) is kept beside it
+        data["summary_" + name if name in data or name in coords else name] = (dims, values, attrs)
+    ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({"Conventions": io.CF_CONVENTIONS, "title": f"crease study of {study.scenario}",
                      "kind": "study", "scenario": study.scenario, "source": f"crease {crease.__version__}",
                      "references": "Karpitschka, Eggers, Pandey & Snoeijer, Cusp-shaped elastic creases and "

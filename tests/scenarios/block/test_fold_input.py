@@ -15,6 +15,8 @@ import pytest
     # no equilibrium crease exists above the stretch lambda_0 = 0.6474 at which it vanishes
     (["--stretch", "0.66"], "lambda_0"),
     (["--stretch-range", "0.63", "0.65", "3"], "lambda_0"),
+    (["--adhesion", "-1e-3"], "--adhesion"),
+    (["--adhesion", "2"], "--adhesion"),
     (["--threads", "0"], "--threads must be an integer in [1, 256] (got 0)"),
     (["--threads", "-1"], "--threads must be an integer in [1, 256] (got -1)"),
     (["--stretch", "x"], "error: Invalid value for '--stretch'"),

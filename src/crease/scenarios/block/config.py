@@ -48,10 +48,11 @@ class CreaseConfig(MaterialChoice):
                               f"{', '.join('--' + g.replace('_', '-') for g in given)})")
 
         def no_crease(v, name):
-            if v >= VANISHING_STRETCH:
-                raise ConfigError(f"{name}: no equilibrium crease at lambda >= {VANISHING_STRETCH} (the crease "
-                                  f"vanishes at lambda_0 = {VANISHING_STRETCH}, a compressible solid's below it; "
-                                  f"got {v})")
+            # (adhesion holds creases at smaller compressions: docs/adhesion.md)
+            if v >= VANISHING_STRETCH and self.adhesion == 0.0:
+                raise ConfigError(f"{name}: no equilibrium crease without adhesion at lambda >= {VANISHING_STRETCH} "
+                                  f"(the crease vanishes at lambda_0 = {VANISHING_STRETCH}, a compressible solid's "
+                                  f"below it; got {v})")
 
         if self.stretch is not None:
             no_crease(self.stretch, "--stretch")
