@@ -60,6 +60,9 @@ docs-figures: $(STAMP)
 	cp $(DOCRUNS)/furrow-pdms/figures/tip_stretch.png docs/figures/furrow-tip-stretch.png
 	cp $(DOCRUNS)/furrow-pdms/figures/curvature.png docs/figures/furrow-curvature.png
 	cp $(DOCRUNS)/furrow-pdms/figures/profiles.png docs/figures/furrow-profiles.png
+	MPLBACKEND=agg $(BIN)/crease study examples/adhesion_map.toml --out $(DOCRUNS)/adhesion-map --no-progress
+	MPLBACKEND=agg $(BIN)/python -c "from crease.plots.adhesion import adhesion_figure; \
+		adhesion_figure('$(DOCRUNS)/adhesion-map', 'docs/figures/adhesion.png')"
 	MPLBACKEND=agg $(BIN)/crease reproduce --quick --out $(DOCRUNS)/reproduce --no-progress
 	cp $(DOCRUNS)/reproduce/figures/headline.png docs/figures/reproduce-headline.png
 	cp $(DOCRUNS)/reproduce/report.html docs/reports/reproduce-quick.html

@@ -101,6 +101,7 @@ nav:
       - The flat layer's instability: stability.md
       - The bent block: bend.md
       - Other solids: materials.md
+      - Adhesion and capillarity: adhesion.md
   - Known limits: limits.md
   - API reference:
       - api/index.md
@@ -110,6 +111,7 @@ nav:
       - crease.fe.contact: api/fe-contact.md
       - crease.fe.stability: api/fe-stability.md
       - crease.fe.materials: api/fe-materials.md
+      - crease.fold.observables: api/fold-observables.md
       - crease.job: api/job.md
       - crease.params: api/params.md
       - crease.io: api/io.md

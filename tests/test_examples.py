@@ -29,7 +29,8 @@ def test_example_runs(script, expect, tmp_path):
 
 @pytest.mark.parametrize("name, scenario, points", [("study_furrow.toml", "furrow", 4),
                                                     ("parameter_map.toml", "cycle", 9),
-                                                    ("furrow_map_axisym.toml", "furrow", 9)])
+                                                    ("furrow_map_axisym.toml", "furrow", 9),
+                                                    ("adhesion_map.toml", "fold", 12)])
 def test_study_files_are_valid_at_every_point(name, scenario, points):
     """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
     from crease.study.config import Study
