@@ -614,6 +614,90 @@ def beyond_volume_minimum_fit(ds: xr.Dataset) -> dict[str, Any] | None:
     return out
 
 
+#: The furrow's tip creases at the mesh scale (``stable_furrow_end``): a fold within this distance of
+#: the axis (units of ell), as ``crease cycle``'s ``TIP_FOLD``.
+TIP_FOLD = 0.01
+
+
+def _not_ended(reason: str) -> dict[str, Any]:
+    return {"criterion": None, "reason": reason, "step": None,
+            **{k: math.nan for k in ("d_over_ell", "volume_fraction", "kappa_ell", "tip_stretch",
+                                     "d_over_ell_vertex", "volume_fraction_vertex")}}
+
+
+def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
+                      stop_where_x: float | None = None) -> dict[str, Any]:
+    """Where the stable furrow of a deflation ends (d_b, V_b), read from its saved branch.
+
+    The criterion of ``crease cycle`` (``CycleRun._furrow``), whichever comes first along the branch:
+
+    - ``volume_minimum``: the first minimum of V/V0, the last step before V grows again (where a
+      volume-controlled furrow jumps); also the vertex of the parabola V(lambda_tip) through that step
+      and its two neighbours (``*_vertex``: d/ell and V/V0 there, d quadratic in lambda_tip too), an
+      estimate between the steps;
+    - ``loss_of_stability`` (the run's ``stop_reason``, no minimum of V before): the step before the
+      last, the last stable one;
+    - ``tip_fold``: the run stopped by ``surface_folding`` within ``TIP_FOLD`` ell of the axis
+      (``stop_where_x``, ell; ``summary.json``'s ``stop_where_ell``) with the tip stretch of the step
+      before the last below the flat surface's creasing stretch 0.6474: that step.
+
+    Returns ``criterion``, ``step``, ``d_over_ell``, ``volume_fraction``, ``kappa_ell``,
+    ``tip_stretch`` of that step; otherwise ``criterion`` None and the ``reason``, the numbers NaN.
+    """
+    from crease.scenarios.block.config import VANISHING_STRETCH
+
+    ell = branch_length_scale(ds)
+    d = _step_values(ds, "d") / ell
+    v = _step_values(ds, "volume_fraction")
+    kappa = _step_values(ds, "kappa") * ell
+    lam = _step_values(ds, "tip_stretch")
+    if lam is None:
+        lam = np.full(d.size, math.nan)
+    ok = np.flatnonzero(converged_steps(ds) & np.isfinite(v) & np.isfinite(d))
+    if ok.size < 2:
+        return _not_ended(f"{ok.size} converged step(s): no branch to end")
+
+    def at(i: int, criterion: str) -> dict[str, Any]:
+        return {"criterion": criterion, "reason": None, "step": int(ds["step"].values[i]),
+                "d_over_ell": float(d[i]), "volume_fraction": float(v[i]), "kappa_ell": float(kappa[i]),
+                "tip_stretch": float(lam[i]), "d_over_ell_vertex": math.nan, "volume_fraction_vertex": math.nan}
+
+    rises = np.flatnonzero(np.diff(v[ok]) > 0)
+    if rises.size:
+        k = int(rises[0])
+        out = at(int(ok[k]), "volume_minimum")
+        if k > 0:
+            out.update(_parabola_vertex(lam[ok[k - 1:k + 2]], v[ok[k - 1:k + 2]], d[ok[k - 1:k + 2]]))
+        return out
+    if stop_reason == "loss_of_stability":
+        return at(int(ok[-2]), "loss_of_stability")
+    if stop_reason == "surface_folding":
+        if stop_where_x is None or not math.isfinite(stop_where_x):
+            return _not_ended("surface_folding at an unknown place (give stop_where_x): the tip fold is "
+                              "not told from a fold elsewhere")
+        if stop_where_x < TIP_FOLD and lam[ok[-2]] < VANISHING_STRETCH:
+            return at(int(ok[-2]), "tip_fold")
+        return _not_ended(f"the surface folds at X = {stop_where_x:.3g} ell with the tip stretch "
+                          f"{lam[ok[-2]]:.3f} before it: not the tip creasing (a fold within {TIP_FOLD:g} ell "
+                          f"of the axis below the creasing stretch {VANISHING_STRETCH})")
+    return _not_ended(f"no minimum of V before the run ended ({stop_reason or 'stop reason not given'})")
+
+
+def _parabola_vertex(lam: np.ndarray, v: np.ndarray, d: np.ndarray) -> dict[str, float]:
+    """V/V0 and d/ell at the vertex of the parabola V(lambda) through three steps around a minimum of V
+    (d(lambda) quadratic through the same steps); NaN where the three do not bracket a minimum."""
+    nan = {"d_over_ell_vertex": math.nan, "volume_fraction_vertex": math.nan}
+    if lam.size != 3 or not np.all(np.isfinite(lam)) or len(set(lam.tolist())) < 3:
+        return nan
+    pv, pd = np.polyfit(lam, v, 2), np.polyfit(lam, d, 2)
+    if not pv[0] > 0:
+        return nan
+    x = -pv[1] / (2 * pv[0])
+    if not min(lam) <= x <= max(lam):
+        return nan
+    return {"d_over_ell_vertex": float(np.polyval(pd, x)), "volume_fraction_vertex": float(np.polyval(pv, x))}
+
+
 def analyse_branch(ds: xr.Dataset) -> dict[str, Any]:
     """All fits of one branch, with default windows: the ``fits`` entry of ``summary.json``.
 
