@@ -29,7 +29,8 @@ def test_example_runs(script, expect, tmp_path):
 
 @pytest.mark.parametrize("name, scenario, points", [("study_furrow.toml", "furrow", 4),
                                                     ("parameter_map.toml", "cycle", 9),
-                                                    ("furrow_map_axisym.toml", "furrow", 9)])
+                                                    ("furrow_map_axisym.toml", "furrow", 9),
+                                                    ("surface_tension_map.toml", "furrow", 7)])
 def test_study_files_are_valid_at_every_point(name, scenario, points):
     """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
     from crease.study.config import Study
@@ -40,3 +41,13 @@ def test_study_files_are_valid_at_every_point(name, scenario, points):
     if name == "parameter_map.toml":  # R/ell from 0.4 to 6, the gap fixed
         ratios = sorted(c.radius / c.gap for c in cfgs)
         assert ratios[0] == pytest.approx(0.4) and ratios[-1] == pytest.approx(6.0) and len(set(ratios)) >= 8
+    if name == "surface_tension_map.toml":  # the furrow of crease cycle's default, only gamma differs
+        from crease.scenarios.cycle.config import CycleConfig
+
+        cycle = CycleConfig()
+        for c in cfgs:
+            assert all(getattr(c, k) == getattr(cycle, k) for k in (
+                "geometry", "radius", "gap", "modulus", "wall_tension", "half_width", "center_height", "material",
+                "tip_size", "surface_size", "refine_width", "max_step"))
+            assert c.control == "tip" and c.surface_layer == 0 and c.order == 2
+        assert sorted(c.surface_tension_nd for c in cfgs) == pytest.approx([0, 0.002, 0.004, 0.008, 0.012, 0.016, 0.02])

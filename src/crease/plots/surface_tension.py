@@ -1,0 +1,109 @@
+"""The end of the stable furrow against the surface tension, from a saved furrow study over ``surface_tension``.
+
+- :func:`furrow_end_rows`: one row per point of the study directory (``study.nc``, and each point's
+  ``branch.nc`` and ``summary.json``): gamma/(mu ell), d_b/ell, V_b/V0, kappa ell and the tip stretch at
+  d_b (``crease.analysis.furrow.stable_furrow_end``), the stop reason, steps, DOFs, wall time;
+- :func:`furrow_end_table`: those rows as a Markdown table;
+- :func:`surface_tension_figure`: (a) d_b/ell, (b) kappa ell at d_b, against gamma/(mu ell).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from crease.analysis.furrow import stable_furrow_end
+from crease.io import read_dataset
+from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
+
+FIGSIZE = (8.4, 3.4)
+
+
+def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
+    """The rows of a furrow study whose one axis is ``surface_tension`` (N/m), in the order of the axis."""
+    study_dir = Path(study_dir)
+    ds = read_dataset(study_dir / "study.nc")
+    if ds.attrs.get("scenario") != "furrow" or "surface_tension" not in ds.dims:
+        raise ValueError(f"{study_dir}: not a furrow study along surface_tension")
+    rows = []
+    for i in range(ds.sizes["surface_tension"]):
+        p = ds.isel(surface_tension=i)
+        point = study_dir / "points" / str(p["point_name"].values)
+        status = str(p["status"].values)
+        row: dict[str, Any] = {"surface_tension": float(p["surface_tension"].values), "status": status,
+                               "point": point.name}
+        if status != "done":
+            rows.append(row | stable_furrow_end_not_run(status, str(p["failure"].values)))
+            continue
+        summary = json.loads((point / "summary.json").read_text())
+        branch = read_dataset(point / "branch.nc")
+        where = summary.get("stop_where_ell")
+        end = stable_furrow_end(branch, summary["stop_reason"], where[0] if where else None)
+        row.update(end, gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
+                   stop_reason=summary["stop_reason"], steps=int(summary["steps"]),
+                   dofs=int(summary["mesh"]["dofs"]), wall_s=float(summary["timing"]["wall_s"]),
+                   final_kappa_ell=float(summary["final"]["kappa_ell"]))
+        rows.append(row)
+    return rows
+
+
+def stable_furrow_end_not_run(status: str, failure: str) -> dict[str, Any]:
+    reason = f"the point {status}" + (f": {failure}" if failure else "")
+    return {"criterion": None, "reason": reason, "d_over_ell": math.nan, "volume_fraction": math.nan,
+            "kappa_ell": math.nan, "tip_stretch": math.nan, "gamma_over_mu_ell": math.nan}
+
+
+def _num(value: Any, fmt: str) -> str:
+    return "not determined" if value is None or not math.isfinite(value) else format(value, fmt)
+
+
+def furrow_end_table(rows: list[dict[str, Any]]) -> str:
+    """Markdown: gamma/(mu ell), d_b/ell, V_b/V0, kappa ell, tip stretch, criterion, stop reason, steps,
+    DOFs, wall time."""
+    lines = ["| $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ | $\\kappa\\ell$ at $d_b$ | tip stretch at $d_b$ "
+             "| end of the stable furrow | the run's stop | steps | DOFs | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        crit = r.get("criterion") or f"not determined: {r.get('reason')}"
+        lines.append(f"| {_num(r.get('gamma_over_mu_ell'), 'g')} | {_num(r['d_over_ell'], '.4f')} "
+                     f"| {_num(r['volume_fraction'], '.5f')} | {_num(r['kappa_ell'], '.3g')} "
+                     f"| {_num(r['tip_stretch'], '.3f')} | {crit} | `{r.get('stop_reason', r['status'])}` "
+                     f"| {r.get('steps', '')} | {r.get('dofs', '')} | {_num(r.get('wall_s'), '.0f')} |")
+    return "\n".join(lines)
+
+
+def surface_tension_figure(rows: list[dict[str, Any]], path: Path | str, *,
+                           reference: tuple[float, float] | None = None) -> Path:
+    """(a) d_b/ell and (b) kappa ell at d_b against gamma/(mu ell); a point whose d_b is not determined
+    is listed in the legend, not drawn. ``reference``: (d_b/ell, kappa ell) of ``crease cycle`` at
+    gamma = 0, marked."""
+    fig = new_figure(FIGSIZE)
+    ax_d, ax_k = fig.subplots(1, 2)
+    g = np.array([r.get("gamma_over_mu_ell", math.nan) for r in rows], float)
+    for ax, key, label, letter in ((ax_d, "d_over_ell", r"$d_b/\ell$", "a"),
+                                   (ax_k, "kappa_ell", r"$\kappa\ell$ at $d_b$", "b")):
+        y = np.array([r[key] for r in rows], float)
+        ok = np.isfinite(g) & np.isfinite(y)
+        ax.plot(g[ok], y[ok], "o-", color="k", ms=5, lw=1, label=f"crease furrow, {label}")
+        crit = [r.get("criterion") for r in rows]
+        other = np.array([c not in (None, "volume_minimum") for c in crit]) & ok
+        if other.any():
+            ax.plot(g[other], y[other], "s", mfc="none", color="tab:blue", ms=9,
+                    label="ended by a loss of stability or the tip fold")
+        ax.set_xlabel(r"$\gamma/(\mu\ell)$")
+        ax.set_ylabel(label)
+        panel_title(ax, letter, label + r" against $\gamma/(\mu\ell)$")
+        if reference is not None:
+            ax.plot([0.0], [reference[0 if key == "d_over_ell" else 1]], "x", color="tab:red", ms=9, mew=1.5,
+                    label=r"crease cycle, $\gamma = 0$")
+    for r in rows:
+        if not (r.get("criterion") and math.isfinite(r["d_over_ell"])):
+            gamma = r.get("gamma_over_mu_ell")
+            name = f"gamma/(mu ell) = {gamma:g}" if gamma is not None and math.isfinite(gamma) else r["point"]
+            not_determined(ax_d, f"d_b at {name}", r.get("reason"))
+    legend_below(fig, ncols=2)
+    return save(fig, path)
