@@ -30,7 +30,7 @@ def test_example_runs(script, expect, tmp_path):
 @pytest.mark.parametrize("name, scenario, points", [("study_furrow.toml", "furrow", 4),
                                                     ("parameter_map.toml", "cycle", 9),
                                                     ("furrow_map_axisym.toml", "furrow", 9),
-                                                    ("surface_tension_map.toml", "furrow", 7)])
+                                                    ("surface_tension_map.toml", "furrow", 14)])
 def test_study_files_are_valid_at_every_point(name, scenario, points):
     """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
     from crease.study.config import Study
@@ -48,6 +48,7 @@ def test_study_files_are_valid_at_every_point(name, scenario, points):
         for c in cfgs:
             assert all(getattr(c, k) == getattr(cycle, k) for k in (
                 "geometry", "radius", "gap", "modulus", "wall_tension", "half_width", "center_height", "material",
-                "tip_size", "surface_size", "refine_width", "max_step"))
+                "refine_width", "max_step"))
             assert c.control == "tip" and c.surface_layer == 0 and c.order == 2
-        assert sorted(c.surface_tension_nd for c in cfgs) == pytest.approx([0, 0.002, 0.004, 0.008, 0.012, 0.016, 0.02])
+        default = [c for c in cfgs if (c.tip_size, c.surface_size) == (cycle.tip_size, cycle.surface_size)]
+        assert sorted(c.surface_tension_nd for c in default) == pytest.approx([0, 0.002, 0.004, 0.008, 0.012, 0.016, 0.02])

@@ -11,20 +11,24 @@ from crease.plots.style import DPI
 
 
 def _rows():
-    rows = [dict(gamma_over_mu_ell=g, d_over_ell=1.27 + 2 * g, kappa_ell=6.0 + 500 * g, volume_fraction=0.44,
-                 tip_stretch=0.55, criterion="volume_minimum", stop_reason="max_curvature", steps=30, dofs=11236,
-                 wall_s=61.0, status="done", point=f"surface-tension={g}") for g in (0.0, 0.002, 0.004)]
+    rows = [dict(gamma_over_mu_ell=g, d_over_ell=1.27 + 2 * g + dt, kappa_ell=6.0 + 500 * g, volume_fraction=0.44,
+                 tip_stretch=0.55, criterion="volume_minimum" if g < 0.004 else "loss_of_stability",
+                 stop_reason="max_curvature", steps=30, dofs=11236, wall_s=61.0, status="done",
+                 point=f"surface-tension={g}", tip_size=tip, surface_size=surface)
+            for tip, surface, dt in ((1e-4, 0.004, 0.0), (5e-5, 0.003, 0.01)) for g in (0.0, 0.002, 0.004)]
     rows.append(dict(gamma_over_mu_ell=0.008, d_over_ell=math.nan, kappa_ell=math.nan, volume_fraction=math.nan,
                      tip_stretch=math.nan, criterion=None, reason="no minimum of V before the run ended",
-                     stop_reason="solver_failure", status="done", point="surface-tension=0.0192"))
+                     stop_reason="solver_failure", status="done", point="surface-tension=0.0192", tip_size=1e-4,
+                     surface_size=0.004))
     return rows
 
 
 def test_table_says_not_determined_instead_of_a_number():
     table = furrow_end_table(_rows()).splitlines()
-    assert len(table) == 2 + 4
-    assert "| 0.002 | 1.2740 | 0.44000 | 7 | 0.550 | volume_minimum |" in table[3]
-    assert "not determined: no minimum of V" in table[5] and "1.2" not in table[5].split("|")[2]
+    assert len(table) == 2 + 7
+    assert "| 0.0001, 0.004 | 0.002 | 1.2740 | 0.44000 | 7 | 0.550 | volume_minimum |" in table[3]
+    assert "| 5e-05, 0.003 | 0.004 | 1.2880 |" in table[7]
+    assert "not determined: no minimum of V" in table[8] and "1.2" not in table[8].split("|")[3]
 
 
 def test_figure(tmp_path):

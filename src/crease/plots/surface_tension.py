@@ -21,17 +21,20 @@ from crease.io import read_dataset
 from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
 
 FIGSIZE = (8.4, 3.4)
+#: one line style per mesh, in the order of the rows
+MESH_STYLES = ("o-", "s--", "^:", "d-.")
 
 
 def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
-    """The rows of a furrow study whose one axis is ``surface_tension`` (N/m), in the order of the axis."""
+    """The rows of a furrow study with an axis ``surface_tension`` (N/m; other axes, such as a
+    ``[[points]]`` list of meshes, crossed with it), ordered by mesh, then gamma."""
     study_dir = Path(study_dir)
     ds = read_dataset(study_dir / "study.nc")
     if ds.attrs.get("scenario") != "furrow" or "surface_tension" not in ds.dims:
         raise ValueError(f"{study_dir}: not a furrow study along surface_tension")
     rows = []
-    for i in range(ds.sizes["surface_tension"]):
-        p = ds.isel(surface_tension=i)
+    for index in np.ndindex(*(ds.sizes[d] for d in ds["status"].dims)):
+        p = ds.isel(dict(zip(ds["status"].dims, index)))
         point = study_dir / "points" / str(p["point_name"].values)
         status = str(p["status"].values)
         row: dict[str, Any] = {"surface_tension": float(p["surface_tension"].values), "status": status,
@@ -45,10 +48,12 @@ def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
         end = stable_furrow_end(branch, summary["stop_reason"], where[0] if where else None)
         row.update(end, gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
                    stop_reason=summary["stop_reason"], steps=int(summary["steps"]),
-                   dofs=int(summary["mesh"]["dofs"]), wall_s=float(summary["timing"]["wall_s"]),
-                   final_kappa_ell=float(summary["final"]["kappa_ell"]))
+                   dofs=int(summary["mesh"]["dofs"]), tip_size=float(summary["mesh"]["tip_size_ell"]),
+                   surface_size=float(summary["mesh"]["surface_size_ell"]),
+                   wall_s=float(summary["timing"]["wall_s"]))
         rows.append(row)
-    return rows
+    return sorted(rows, key=lambda r: (-r.get("tip_size", math.inf), -r.get("surface_size", math.inf),
+                                       r["surface_tension"]))
 
 
 def stable_furrow_end_not_run(status: str, failure: str) -> dict[str, Any]:
@@ -62,14 +67,15 @@ def _num(value: Any, fmt: str) -> str:
 
 
 def furrow_end_table(rows: list[dict[str, Any]]) -> str:
-    """Markdown: gamma/(mu ell), d_b/ell, V_b/V0, kappa ell, tip stretch, criterion, stop reason, steps,
+    """Markdown: the mesh, gamma/(mu ell), d_b/ell, V_b/V0, kappa ell, tip stretch, criterion, stop reason, steps,
     DOFs, wall time."""
-    lines = ["| $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ | $\\kappa\\ell$ at $d_b$ | tip stretch at $d_b$ "
+    lines = ["| mesh: tip, surface ($\\ell$) | $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ | $\\kappa\\ell$ at $d_b$ | tip stretch at $d_b$ "
              "| end of the stable furrow | the run's stop | steps | DOFs | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         crit = r.get("criterion") or f"not determined: {r.get('reason')}"
-        lines.append(f"| {_num(r.get('gamma_over_mu_ell'), 'g')} | {_num(r['d_over_ell'], '.4f')} "
+        mesh = f"{r['tip_size']:g}, {r['surface_size']:g}" if "tip_size" in r else ""
+        lines.append(f"| {mesh} | {_num(r.get('gamma_over_mu_ell'), 'g')} | {_num(r['d_over_ell'], '.4f')} "
                      f"| {_num(r['volume_fraction'], '.5f')} | {_num(r['kappa_ell'], '.3g')} "
                      f"| {_num(r['tip_stretch'], '.3f')} | {crit} | `{r.get('stop_reason', r['status'])}` "
                      f"| {r.get('steps', '')} | {r.get('dofs', '')} | {_num(r.get('wall_s'), '.0f')} |")
@@ -83,17 +89,20 @@ def surface_tension_figure(rows: list[dict[str, Any]], path: Path | str, *,
     gamma = 0, marked."""
     fig = new_figure(FIGSIZE)
     ax_d, ax_k = fig.subplots(1, 2)
-    g = np.array([r.get("gamma_over_mu_ell", math.nan) for r in rows], float)
+    meshes = list(dict.fromkeys((r.get("tip_size"), r.get("surface_size")) for r in rows))
     for ax, key, label, letter in ((ax_d, "d_over_ell", r"$d_b/\ell$", "a"),
                                    (ax_k, "kappa_ell", r"$\kappa\ell$ at $d_b$", "b")):
-        y = np.array([r[key] for r in rows], float)
-        ok = np.isfinite(g) & np.isfinite(y)
-        ax.plot(g[ok], y[ok], "o-", color="k", ms=5, lw=1, label=f"crease furrow, {label}")
-        crit = [r.get("criterion") for r in rows]
-        other = np.array([c not in (None, "volume_minimum") for c in crit]) & ok
-        if other.any():
-            ax.plot(g[other], y[other], "s", mfc="none", color="tab:blue", ms=9,
-                    label="ended by a loss of stability or the tip fold")
+        for m, (mesh, style) in enumerate(zip(meshes, MESH_STYLES)):
+            sel = [r for r in rows if (r.get("tip_size"), r.get("surface_size")) == mesh]
+            g = np.array([r.get("gamma_over_mu_ell", math.nan) for r in sel], float)
+            y = np.array([r[key] for r in sel], float)
+            ok = np.isfinite(g) & np.isfinite(y)
+            name = (f"tip {mesh[0]:g}, surface {mesh[1]:g} " + r"$\ell$") if mesh[0] is not None else "crease furrow"
+            ax.plot(g[ok], y[ok], style, ms=5, lw=1, mfc="k" if m == 0 else "none", color="k", label=name)
+            other = np.array([r.get("criterion") not in (None, "volume_minimum") for r in sel]) & ok
+            if other.any():
+                ax.plot(g[other], y[other], "o", mfc="none", color="tab:blue", ms=11,
+                        label="ended by a loss of stability or the tip fold")
         ax.set_xlabel(r"$\gamma/(\mu\ell)$")
         ax.set_ylabel(label)
         panel_title(ax, letter, label + r" against $\gamma/(\mu\ell)$")
