@@ -33,6 +33,7 @@ def test_first_minimum_of_v_and_the_vertex_between_steps():
     assert end["volume_fraction"] == pytest.approx(V_B + 4.0 * 0.01**2, rel=1e-12)
     assert end["d_over_ell"] == pytest.approx(1.27 + 2.0 * 0.06 - 3.0 * 0.01**2, rel=1e-12)
     assert end["tip_stretch"] == pytest.approx(0.54) and end["kappa_ell"] == pytest.approx(1 / 0.14)
+    assert end["kappa_ell_before"] == pytest.approx(1 / 0.17) and end["kappa_ell_after"] == pytest.approx(1 / 0.11)
     # V and d are exact parabolas in lambda: the vertex is the exact minimum
     assert end["volume_fraction_vertex"] == pytest.approx(V_B, abs=1e-12)
     assert end["d_over_ell_vertex"] == pytest.approx(1.27 + 2.0 * 0.05, abs=1e-12)
@@ -44,6 +45,7 @@ def test_a_later_rise_of_v_does_not_count_and_unconverged_steps_are_skipped():
     v_of = lambda x: V_B + 4.0 * (x - LAM_B) ** 2 + np.where(np.isclose(x, 0.6), 0.5, 0.0)  # noqa: E731
     end = stable_furrow_end(branch(lam, v_of=v_of, converged=[1, 1, 0, 1, 1, 1, 1]))
     assert end["criterion"] == "volume_minimum" and end["step"] == 4
+    assert end["kappa_ell_before"] == pytest.approx(1 / 0.16)  # step 3: the unconverged step 2 is skipped
 
 
 def test_loss_of_stability_and_the_tip_fold_end_at_the_step_before_the_last():
@@ -55,7 +57,7 @@ def test_loss_of_stability_and_the_tip_fold_end_at_the_step_before_the_last():
     # the tip folds: the tip stretch before it (0.63) is below the creasing stretch 0.6474
     lam = np.array([1.0, 0.9, 0.8, 0.63, 0.6])
     end = stable_furrow_end(branch(lam), "surface_folding", stop_where_x=0.002)
-    assert end["criterion"] == "tip_fold" and end["step"] == 3
+    assert end["criterion"] == "tip_fold" and end["step"] == 3 and end["kappa_ell_after"] == pytest.approx(5.0)
 
 
 @pytest.mark.parametrize("reason, where, says", [

@@ -622,7 +622,8 @@ TIP_FOLD = 0.01
 def _not_ended(reason: str) -> dict[str, Any]:
     return {"criterion": None, "reason": reason, "step": None,
             **{k: math.nan for k in ("d_over_ell", "volume_fraction", "kappa_ell", "tip_stretch",
-                                     "d_over_ell_vertex", "volume_fraction_vertex")}}
+                                     "kappa_ell_before", "kappa_ell_after", "d_over_ell_vertex",
+                                     "volume_fraction_vertex")}}
 
 
 def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
@@ -642,7 +643,10 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
       before the last below the flat surface's creasing stretch 0.6474: that step.
 
     Returns ``criterion``, ``step``, ``d_over_ell``, ``volume_fraction``, ``kappa_ell``,
-    ``tip_stretch`` of that step; otherwise ``criterion`` None and the ``reason``, the numbers NaN.
+    ``tip_stretch`` of that step, and ``kappa_ell_before``/``kappa_ell_after`` of the steps either side
+    (the tip sharpens at an almost fixed load there: kappa changes by tens of per cent from one step to the
+    next while V/V0 changes by 1e-4, so it is read at d_b far less sharply than d_b); otherwise
+    ``criterion`` None and the ``reason``, the numbers NaN.
     """
     from crease.scenarios.block.config import VANISHING_STRETCH
 
@@ -657,26 +661,30 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
     if ok.size < 2:
         return _not_ended(f"{ok.size} converged step(s): no branch to end")
 
-    def at(i: int, criterion: str) -> dict[str, Any]:
+    def at(j: int, criterion: str) -> dict[str, Any]:
+        i = int(ok[j])
         return {"criterion": criterion, "reason": None, "step": int(ds["step"].values[i]),
                 "d_over_ell": float(d[i]), "volume_fraction": float(v[i]), "kappa_ell": float(kappa[i]),
-                "tip_stretch": float(lam[i]), "d_over_ell_vertex": math.nan, "volume_fraction_vertex": math.nan}
+                "tip_stretch": float(lam[i]),
+                "kappa_ell_before": float(kappa[ok[j - 1]]) if j > 0 else math.nan,
+                "kappa_ell_after": float(kappa[ok[j + 1]]) if j + 1 < ok.size else math.nan,
+                "d_over_ell_vertex": math.nan, "volume_fraction_vertex": math.nan}
 
     rises = np.flatnonzero(np.diff(v[ok]) > 0)
     if rises.size:
         k = int(rises[0])
-        out = at(int(ok[k]), "volume_minimum")
+        out = at(k, "volume_minimum")
         if k > 0:
             out.update(_parabola_vertex(lam[ok[k - 1:k + 2]], v[ok[k - 1:k + 2]], d[ok[k - 1:k + 2]]))
         return out
     if stop_reason == "loss_of_stability":
-        return at(int(ok[-2]), "loss_of_stability")
+        return at(ok.size - 2, "loss_of_stability")
     if stop_reason == "surface_folding":
         if stop_where_x is None or not math.isfinite(stop_where_x):
             return _not_ended("surface_folding at an unknown place (give stop_where_x): the tip fold is "
                               "not told from a fold elsewhere")
         if stop_where_x < TIP_FOLD and lam[ok[-2]] < VANISHING_STRETCH:
-            return at(int(ok[-2]), "tip_fold")
+            return at(ok.size - 2, "tip_fold")
         return _not_ended(f"the surface folds at X = {stop_where_x:.3g} ell with the tip stretch "
                           f"{lam[ok[-2]]:.3f} before it: not the tip creasing (a fold within {TIP_FOLD:g} ell "
                           f"of the axis below the creasing stretch {VANISHING_STRETCH})")

@@ -66,17 +66,25 @@ def _num(value: Any, fmt: str) -> str:
     return "not determined" if value is None or not math.isfinite(value) else format(value, fmt)
 
 
+def _kappa(r: dict[str, Any]) -> str:
+    """kappa ell at d_b, with the steps either side in brackets where they are known."""
+    k = _num(r["kappa_ell"], ".3g")
+    a, b = r.get("kappa_ell_before", math.nan), r.get("kappa_ell_after", math.nan)
+    return f"{k} ({a:.3g}-{b:.3g})" if math.isfinite(r["kappa_ell"]) and math.isfinite(a) and math.isfinite(b) else k
+
+
 def furrow_end_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: the mesh, gamma/(mu ell), d_b/ell, V_b/V0, kappa ell, tip stretch, criterion, stop reason, steps,
     DOFs, wall time."""
-    lines = ["| mesh: tip, surface ($\\ell$) | $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ | $\\kappa\\ell$ at $d_b$ | tip stretch at $d_b$ "
-             "| end of the stable furrow | the run's stop | steps | DOFs | wall (s) |",
+    lines = ["| mesh: tip, surface ($\\ell$) | $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ "
+             "| $\\kappa\\ell$ at $d_b$ (the steps either side) | tip stretch at $d_b$ | end of the stable furrow "
+             "| the run's stop | steps | DOFs | wall (s) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         crit = r.get("criterion") or f"not determined: {r.get('reason')}"
         mesh = f"{r['tip_size']:g}, {r['surface_size']:g}" if "tip_size" in r else ""
         lines.append(f"| {mesh} | {_num(r.get('gamma_over_mu_ell'), 'g')} | {_num(r['d_over_ell'], '.4f')} "
-                     f"| {_num(r['volume_fraction'], '.5f')} | {_num(r['kappa_ell'], '.3g')} "
+                     f"| {_num(r['volume_fraction'], '.5f')} | {_kappa(r)} "
                      f"| {_num(r['tip_stretch'], '.3f')} | {crit} | `{r.get('stop_reason', r['status'])}` "
                      f"| {r.get('steps', '')} | {r.get('dofs', '')} | {_num(r.get('wall_s'), '.0f')} |")
     return "\n".join(lines)
@@ -84,8 +92,8 @@ def furrow_end_table(rows: list[dict[str, Any]]) -> str:
 
 def surface_tension_figure(rows: list[dict[str, Any]], path: Path | str, *,
                            reference: tuple[float, float] | None = None) -> Path:
-    """(a) d_b/ell and (b) kappa ell at d_b against gamma/(mu ell); a point whose d_b is not determined
-    is listed in the legend, not drawn. ``reference``: (d_b/ell, kappa ell) of ``crease cycle`` at
+    """(a) d_b/ell and (b) kappa ell at d_b (grey: over the steps either side) against gamma/(mu ell), one
+    series per mesh; a point whose d_b is not determined is listed in the legend, not drawn. ``reference``: (d_b/ell, kappa ell) of ``crease cycle`` at
     gamma = 0, marked."""
     fig = new_figure(FIGSIZE)
     ax_d, ax_k = fig.subplots(1, 2)
@@ -99,6 +107,14 @@ def surface_tension_figure(rows: list[dict[str, Any]], path: Path | str, *,
             ok = np.isfinite(g) & np.isfinite(y)
             name = (f"tip {mesh[0]:g}, surface {mesh[1]:g} " + r"$\ell$") if mesh[0] is not None else "crease furrow"
             ax.plot(g[ok], y[ok], style, ms=5, lw=1, mfc="k" if m == 0 else "none", color="k", label=name)
+            if key == "kappa_ell":  # the tip sharpens at an almost fixed load: kappa from one step to the next
+                near = np.array([[r.get("kappa_ell_before", math.nan), r[key], r.get("kappa_ell_after", math.nan)]
+                                 for r in sel], float)
+                span = ok & np.all(np.isfinite(near), axis=1)
+                shift = 2e-4 * (m - 0.5 * (len(meshes) - 1))  # side by side, not on top of each other
+                ax.vlines(g[span] + shift, near[span].min(axis=1), near[span].max(axis=1), color="0.6", lw=2,
+                          zorder=1,
+                          label=r"$\kappa\ell$ over the steps either side of $d_b$")
             other = np.array([r.get("criterion") not in (None, "volume_minimum") for r in sel]) & ok
             if other.any():
                 ax.plot(g[other], y[other], "o", mfc="none", color="tab:blue", ms=11,
