@@ -38,7 +38,7 @@ docs: $(DOCSTAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --site-dir site
 
 # the figures in docs/figures/ and the report in docs/reports/, remade from the runs the pages show
-# (about 18 minutes on 2 cores)
+# (about 18 minutes on 2 cores, and the surface-tension study's 13 minutes on one worker)
 DOCRUNS := runs/docs
 docs-figures: $(STAMP)
 	MPLBACKEND=agg $(BIN)/crease theory exponents --stretch 0.8 --out $(DOCRUNS)/exponents
@@ -60,6 +60,10 @@ docs-figures: $(STAMP)
 	cp $(DOCRUNS)/furrow-pdms/figures/tip_stretch.png docs/figures/furrow-tip-stretch.png
 	cp $(DOCRUNS)/furrow-pdms/figures/curvature.png docs/figures/furrow-curvature.png
 	cp $(DOCRUNS)/furrow-pdms/figures/profiles.png docs/figures/furrow-profiles.png
+	MPLBACKEND=agg $(BIN)/crease study examples/surface_tension_map.toml --out $(DOCRUNS)/surface-tension-map \
+		--no-progress
+	MPLBACKEND=agg $(BIN)/python examples/surface_tension_map.py $(DOCRUNS)/surface-tension-map \
+		docs/figures/surface-tension.png
 	MPLBACKEND=agg $(BIN)/crease reproduce --quick --out $(DOCRUNS)/reproduce --no-progress
 	cp $(DOCRUNS)/reproduce/figures/headline.png docs/figures/reproduce-headline.png
 	cp $(DOCRUNS)/reproduce/report.html docs/reports/reproduce-quick.html
