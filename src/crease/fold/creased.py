@@ -70,6 +70,11 @@ class CreasedBody:
         self.newton.set_fixed(fx)
         return fx
 
+    def _load(self) -> tuple[Callable[[], float], Callable[[float], None]]:
+        """The getter and the setter of the load that the bordered solve moves: the stretch of the block
+        and of the bent block (the inclusion's volume overrides it)."""
+        return (lambda: self.stretch), self.set_stretch
+
     def solve_contact_end(self) -> dict:
         """Equilibrium with the fold held and its end C free: ``solve_fold`` at K = 0 without adhesion,
         ``solve_adhesion`` with it."""
@@ -77,34 +82,51 @@ class CreasedBody:
             return self.solve_fold(intensity_target=0.0)
         return self.solve_adhesion(self.adhesion)
 
-    def solve_adhesion(self, adhesion: float, *, rtol: float = ADHESION_RTOL, max_solves: int = 8) -> dict:
+    def solve_adhesion(self, adhesion: float, *, rtol: float = ADHESION_RTOL, max_solves: int = 12) -> dict:
         r"""The adhesive end of contact: ``solve_fold`` at the edge intensity K < 0 (tension at C) at which
         the energy that a receding contact releases balances the work of adhesion, -G_C = w
         (``crease.fold.observables.edge_release_rate``; w in mu H, per unit undeformed area of the
-        interface). G_C = -c K^2: K = -sqrt(w / c), c measured on each solve (pi/2, the small-strain
-        value of an incompressible solid, first), until |G_C + w| <= ``rtol`` w. Raises ConvergenceError."""
-        from crease.fold.observables import edge_release_rate
+        interface). G_C = -c K^2 with c of order one (pi/2 for an incompressible solid at small strain):
+        the first K is -sqrt(2 w / pi), then a secant in K on sqrt(-G_C) - sqrt(w), nearly linear in K,
+        until |G_C + w| <= ``rtol`` w; a solve that fails is made again half way from the last K solved.
+        Raises ConvergenceError."""
+        from crease.fold.observables import edge_intensity, edge_release_rate
 
         if not adhesion > 0:
             raise ValueError(f"solve_adhesion: the adhesion must be > 0 (got {adhesion})")
-        c, g = math.pi / 2, math.nan
+        get_load, set_load = self._load()
+        k, g, last = -math.sqrt(adhesion / (math.pi / 2)), math.nan, None
+        reached = (edge_intensity(self), self.vec.copy(), get_load())  # the last K solved
         for _ in range(max_solves):
-            k = -math.sqrt(adhesion / c)
-            report = self.solve_fold(intensity_target=k)
+            try:
+                report = self.solve_fold(intensity_target=k)
+            except ConvergenceError:
+                # too far from the last solved K at once: half way there first
+                self.vec[:] = reached[1]
+                set_load(reached[2])
+                k = 0.5 * (reached[0] + k)
+                continue
+            reached = (k, self.vec.copy(), get_load())
             g = edge_release_rate(self)
             if abs(g + adhesion) <= rtol * adhesion:
                 report.update(intensity_target=k, release_rate=g)
                 return report
             if not g < 0:
                 break
-            c = -g / (k * k)
+            h = math.sqrt(-g) - math.sqrt(adhesion)
+            if last is None or h == last[1]:
+                step = k * (math.sqrt(adhesion / -g) - 1.0)  # the step of G_C = -c K^2 at this c
+            else:
+                step = -h * (k - last[0]) / (h - last[1])
+            last = (k, h)
+            k = min(k + step, 0.5 * k)  # K stays a tension
         raise ConvergenceError(f"adhesion: G_C = {g:.4g} mu H where -w = {-adhesion:.4g} after {max_solves} solves",
                                reason="fold solve")
 
-    def _solve_held_at(self, load: float, get_load: Callable[[], float],
-                       set_load: Callable[[float], None]) -> dict:
-        """The fold held (bilateral), the load moved to ``load`` and solved; the state and the load
-        restored if Newton fails (ConvergenceError re-raised)."""
+    def _solve_held_at(self, load: float) -> dict:
+        """The fold held (bilateral), the load (``_load``) moved to ``load`` and solved; the state and
+        the load restored if Newton fails (ConvergenceError re-raised)."""
+        get_load, set_load = self._load()
         self.newton.set_fixed(self._fold_fixed())
         saved, old = self.vec.copy(), get_load()
         set_load(load)

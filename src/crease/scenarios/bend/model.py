@@ -141,7 +141,7 @@ class BendModel(CreaseModel):
     def follow_stretch(self, stretch: float):
         """Turn the end platen to ``stretch`` with the fold held and solve (the state restored if Newton
         fails)."""
-        return self._solve_held_at(stretch, lambda: self.stretch, self.set_stretch)
+        return self._solve_held_at(stretch)
 
     def load_gradient(self, h: float = 1e-6) -> np.ndarray:
         """dR/dlambda_i at the state (central difference: the platen's angle and pivot)."""

@@ -119,7 +119,10 @@ class InclusionCrease(CreasedBody):
 
     def follow_volume(self, fraction: float):
         """The fold held (bilateral), the volume moved to ``fraction`` V0 and solved."""
-        return self._solve_held_at(fraction, lambda: self.volume_fraction, self.set_volume_fraction)
+        return self._solve_held_at(fraction)
+
+    def _load(self):
+        return (lambda: self.volume_fraction), self.set_volume_fraction
 
     def solve_fold(self, *, intensity_target: float = 0.0) -> dict:
         """Bordered Newton: equilibrium with the fold bilateral on [0, X_C] and ``K = intensity_target``
