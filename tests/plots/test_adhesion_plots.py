@@ -63,8 +63,9 @@ def test_figure_shows_every_crease_and_the_shift(study_dir):
     for ln, w in zip(shifts, (1e-4, 1e-3)):
         assert ln.get_ydata() == pytest.approx(0.1 * np.sqrt(w / ln.get_xdata()))
     # (c) the middle fold length's profiles above C, in units of X_C, as saved (x < X_C)
-    assert len(cx.lines) == 3
-    for ln, power in zip(cx.lines, (2 / 3, 2, 2)):
+    data = [ln for ln in cx.lines if ln.get_marker() == "."]
+    assert len(data) == 3
+    for ln, power in zip(data, (2 / 3, 2, 2)):
         assert ln.get_xdata() == pytest.approx(X[X < 1])
         assert ln.get_ydata() == pytest.approx(X[X < 1] ** power)
     law = [t for t in legend_texts(fig) if t.startswith("L = ")]

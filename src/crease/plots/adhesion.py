@@ -59,6 +59,9 @@ def build_adhesion_figure(study: Path | str):
     _profiles(cx, Path(study), ds)
     ax.set_xlabel("compression lambda")
     ax.set_ylabel("fold length L / H")
+    from matplotlib.ticker import NullFormatter
+
+    bx.xaxis.set_minor_formatter(NullFormatter())
     bx.set_xlabel("fold length L / H")
     bx.set_ylabel("lambda_w(L) - lambda_0(L)")
     legend_below(fig)
@@ -80,5 +83,9 @@ def _profiles(ax, study: Path, ds) -> None:
         x, y = step.profile_x.values / xc, step.profile_y.values / xc
         ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0) & (x < 1.0)
         ax.loglog(x[ok], y[ok], ".", ms=2, color=f"C{i}")
+    # guides through the first point of the outer half decade: the cusp and the crack-like opening
+    for power, style in ((2 / 3, ":"), (2.0, "-.")):
+        s = np.array([0.03, 0.3])
+        ax.loglog(s, 0.4 * (s / 0.3) ** power, style, color="0.4", lw=0.8, label=f"slope {power:.3g}")
     ax.set_xlabel("x / X_C (from the symmetry line)")
     ax.set_ylabel("(y - y_C) / X_C")
