@@ -48,6 +48,18 @@ def test_plane_strain_compression_in_closed_form(material, stretch):
     assert ref.stress_xx == pytest.approx(0.0, abs=1e-14) and ref.energy_density == pytest.approx(0.0, abs=1e-14)
 
 
+@pytest.mark.parametrize("material", MATERIALS, ids=IDS)
+def test_plane_strain_takes_an_array_of_stretches(material):
+    """The homogeneous compression of an array of stretches is that of each (pure bending evaluates it
+    at every point's hoop stretch)."""
+    stretches = np.array([0.6, 0.8, 1.0, 1.25])
+    many = material.plane_strain(stretches)
+    for k, lam in enumerate(stretches):
+        one = material.plane_strain(float(lam))
+        for a, b in zip(many, one):
+            assert float(np.broadcast_to(a, stretches.shape)[k]) == pytest.approx(b, rel=1e-14, abs=1e-15)
+
+
 @pytest.mark.parametrize("stretch", [0.5, 0.6474, 0.9])
 def test_mooney_rivlin_in_plane_strain_is_neo_hookean(stretch):
     """I2 = I1 in incompressible plane strain: energy and sigma_xx are neo-Hookean for every C2 fraction

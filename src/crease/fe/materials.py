@@ -176,15 +176,17 @@ class CompressibleNeoHookean:
         return self.mu / j, 0.0 * i1, p - self.mu + self.mu / j
 
     def plane_strain(self, stretch: float) -> PlaneStrain:
-        """sigma_yy = 0: (mu + Lambda lambda^2) l^2 - Lambda lambda l - mu = 0 for l = stretch_y."""
-        lam, mu, comp = float(stretch), self.mu, self.compliance
+        """sigma_yy = 0: (mu + Lambda lambda^2) l^2 - Lambda lambda l - mu = 0 for l = stretch_y (a
+        stretch or an array of them, as the incompressible solids take)."""
+        lam, mu, comp = np.asarray(stretch, dtype=float), self.mu, self.compliance
         # the quadratic times 1/Lambda, so that K = inf gives l = 1/lambda
         qa, qb, qc = mu * comp + lam**2, -lam, -mu * comp
-        ly = (-qb + math.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
+        ly = (-qb + np.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
         j = lam * ly
         q = mu * (ly**2 - 1.0) / j  # sigma_yy = (mu/J)(l^2 - 1) - q = 0
-        w = 0.5 * mu * (lam**2 + ly**2 - 2.0 - 2.0 * math.log(j)) + 0.5 * comp * q * q
-        return PlaneStrain(lam, ly, q + mu, mu * (lam**2 - 1.0) / j - q, w)
+        w = 0.5 * mu * (lam**2 + ly**2 - 2.0 - 2.0 * np.log(j)) + 0.5 * comp * q * q
+        out = (lam, ly, q + mu, mu * (lam**2 - 1.0) / j - q, w)
+        return PlaneStrain(*(float(v) for v in out) if lam.ndim == 0 else out)
 
 
 Material = Union[NeoHookean, Gent, MooneyRivlin, CompressibleNeoHookean]
