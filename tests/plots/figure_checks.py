@@ -39,3 +39,12 @@ def check_layout(fig) -> None:
         pts = _data_points(ax)
         for inset in ax.child_axes:
             assert not np.any(_inside(inset.get_window_extent(renderer), pts)), ax.get_title(loc="left")
+
+
+def write_study(path, study, states, summaries):
+    """A study directory ``path`` holding only the ``study.nc`` of those point states and summaries."""
+    from crease import io
+    from crease.study.dataset import study_dataset
+
+    io.write_dataset_atomic(path / "study.nc", study_dataset(study, states, summaries))
+    return path

@@ -8,9 +8,8 @@ import xarray as xr
 from crease import io
 from crease.plots.adhesion import build_adhesion_figure
 from crease.study.config import Study
-from crease.study.dataset import study_dataset
 from crease.study.runner import PointState
-from tests.plots.figure_checks import check_layout, legend_texts
+from tests.plots.figure_checks import check_layout, legend_texts, write_study
 
 LAMBDA_0, C = 0.6474, 0.29
 X = np.logspace(-3, 0.5, 30)  # x / X_C above C
@@ -44,8 +43,7 @@ def study_dir(tmp_path):
             summaries[p.name] = {"stretch": LAMBDA_0 - (L / C) ** 2 + 0.1 * np.sqrt(w / L), "fold_length": L}
             if L == 0.012:
                 _branch(tmp_path / "points" / p.name, L, 2 / 3 if w == 0 else 2.0)
-    io.write_dataset_atomic(tmp_path / "study.nc", study_dataset(study, states, summaries))
-    return tmp_path
+    return write_study(tmp_path, study, states, summaries)
 
 
 def test_figure_shows_every_crease_and_the_shift(study_dir):

@@ -4,12 +4,10 @@ points whose loop closed; the others are named in the legend with their stop rea
 import numpy as np
 import pytest
 
-from crease import io
 from crease.plots.parameter_map import build_parameter_map_figure
 from crease.study.config import Study
-from crease.study.dataset import study_dataset
 from crease.study.runner import PointState
-from tests.plots.figure_checks import check_layout, legend_texts
+from tests.plots.figure_checks import check_layout, legend_texts, write_study
 
 GAP = 2.4
 
@@ -33,8 +31,7 @@ def study_dir(tmp_path):
             "d_b": 0.6 * r, "d_maxwell": 0.5 * r, "d0": 0.5 * r, "fold_length_at_db": 0.01 * r,
             "tip_radius_jump_at_d0": 0.4 + 0.01 * r,
             "crease_at_db": {"cusp_exponent": 0.667, "traction_exponent": 0.505}}}
-    io.write_dataset_atomic(tmp_path / "study.nc", study_dataset(study, states, summaries))
-    return tmp_path
+    return write_study(tmp_path, study, states, summaries)
 
 
 def test_figure_shows_the_closed_loops_and_names_the_others(study_dir):
