@@ -24,8 +24,8 @@ from crease.fe.newton import Border
 
 log = logging.getLogger(__name__)
 
-#: relative tolerance of the adhesive balance -G_C = w (the domain integral's own spread over its rings
-#: is about 1e-4, docs/adhesion.md)
+#: relative tolerance of the adhesive balance -G_C = w, met for the default ring of the domain integral
+#: (rings from 0.02 to 0.6 X_C agree to 0.05-0.2 %, docs/adhesion.md)
 ADHESION_RTOL = 1e-3
 
 

@@ -78,7 +78,8 @@ def _profiles(ax, study: Path, ds) -> None:
     for i, w in enumerate(float(v) for v in ds["adhesion"].values):
         if ds["status"].values[i, j] != "done":
             continue
-        step = block_units(io.read_dataset(study / "points" / str(ds["point_name"].values[i, j]) / "branch.nc")).isel(step=-1)
+        branch = study / "points" / str(ds["point_name"].values[i, j]) / "branch.nc"
+        step = block_units(io.read_dataset(branch)).isel(step=-1)
         xc = float(step.fold_reference_length)
         x, y = step.profile_x.values / xc, step.profile_y.values / xc
         ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0) & (x < 1.0)

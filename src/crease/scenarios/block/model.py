@@ -254,7 +254,8 @@ class CreaseModel(CreasedBody):
                           fine_step: float = 0.0025, approach: float = 0.6) -> dict:
         """From a seeded fold (K < 0), follow lambda down until K has risen to ``approach`` times its
         seeded value (or changed sign), then solve ``K = 0`` with lambda unknown (``solve_contact_end``:
-        the adhesive balance instead with ``adhesion``); if that bordered solve fails from there, the path goes on to half that K first.
+        the adhesive balance instead with ``adhesion``); if that bordered solve fails from there, the
+        path goes on to half that K first.
 
         Why in two stages (docs/crease.md): ``K = 0`` is far from the seed (K = -0.12 at 0.75 for
         X_C = 0.05 H), and the bordered solve from there stalls; following lambda with the tangent
