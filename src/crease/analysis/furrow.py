@@ -614,11 +614,6 @@ def beyond_volume_minimum_fit(ds: xr.Dataset) -> dict[str, Any] | None:
     return out
 
 
-#: The furrow's tip creases at the mesh scale (``stable_furrow_end``): a fold within this distance of
-#: the axis (units of ell), as ``crease cycle``'s ``TIP_FOLD``.
-TIP_FOLD = 0.01
-
-
 def _not_ended(reason: str) -> dict[str, Any]:
     return {"criterion": None, "reason": reason, "step": None,
             **{k: math.nan for k in ("d_over_ell", "volume_fraction", "kappa_ell", "tip_stretch",
@@ -638,9 +633,9 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
       estimate between the steps;
     - ``loss_of_stability`` (the run's ``stop_reason``, no minimum of V before): the step before the
       last, the last stable one;
-    - ``tip_fold``: the run stopped by ``surface_folding`` within ``TIP_FOLD`` ell of the axis
-      (``stop_where_x``, ell; ``summary.json``'s ``stop_where_ell``) with the tip stretch of the step
-      before the last below the flat surface's creasing stretch 0.6474: that step.
+    - ``tip_fold``: the run stopped by ``surface_folding`` where ``crease cycle`` calls it the tip
+      creasing (``crease.scenarios.cycle.config.tip_creased``: ``stop_where_x``, ell, is
+      ``summary.json``'s ``stop_where_ell``, the tip stretch that of the step before the last): that step.
 
     Returns ``criterion``, ``step``, ``d_over_ell``, ``volume_fraction``, ``kappa_ell``,
     ``tip_stretch`` of that step, and ``kappa_ell_before``/``kappa_ell_after`` of the steps either side
@@ -649,6 +644,7 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
     ``criterion`` None and the ``reason``, the numbers NaN.
     """
     from crease.scenarios.block.config import VANISHING_STRETCH
+    from crease.scenarios.cycle.config import TIP_FOLD, tip_creased
 
     ell = branch_length_scale(ds)
     d = _step_values(ds, "d") / ell
@@ -683,7 +679,7 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
         if stop_where_x is None or not math.isfinite(stop_where_x):
             return _not_ended("surface_folding at an unknown place (give stop_where_x): the tip fold is "
                               "not told from a fold elsewhere")
-        if stop_where_x < TIP_FOLD and lam[ok[-2]] < VANISHING_STRETCH:
+        if tip_creased(stop_where_x, lam[ok[-2]]):
             return at(ok.size - 2, "tip_fold")
         return _not_ended(f"the surface folds at X = {stop_where_x:.3g} ell with the tip stretch "
                           f"{lam[ok[-2]]:.3f} before it: not the tip creasing (a fold within {TIP_FOLD:g} ell "

@@ -7,7 +7,8 @@ import pytest
 
 from crease.fe.continuation import StopInfo
 from crease.scenarios.block.config import VANISHING_STRETCH
-from crease.scenarios.cycle.job import TIP_FOLD, CycleRun
+from crease.scenarios.cycle.config import TIP_FOLD
+from crease.scenarios.cycle.job import CycleRun
 
 
 def _end(reason, x):

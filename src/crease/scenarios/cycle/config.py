@@ -19,6 +19,20 @@ from crease.scenarios.furrow.config import InclusionSample
 if TYPE_CHECKING:
     from crease.geometry.grading import FoldGrading
 
+#: a fold of the free surface closer to the axis than this (ell), with the tip compressed beyond the
+#: creasing threshold, is the furrow's tip creasing while V still falls: the stable furrow ends at the
+#: last state before it (as at a loss of stability)
+TIP_FOLD = 0.01
+
+
+def tip_creased(fold_x: float | None, tip_stretch: float) -> bool:
+    """A surface fold at ``fold_x`` (ell from the axis) is the tip creasing: within ``TIP_FOLD`` of the
+    axis, the tip's surface stretch of the last state before it below the flat surface's creasing
+    threshold (a fold at a tip less compressed is a failure of the mesh)."""
+    from crease.scenarios.block.config import VANISHING_STRETCH
+
+    return fold_x is not None and fold_x < TIP_FOLD and tip_stretch < VANISHING_STRETCH
+
 
 @dataclass(frozen=True, kw_only=True)
 class CycleConfig(InclusionSample):

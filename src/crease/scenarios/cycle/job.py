@@ -20,7 +20,7 @@ from crease import io
 from crease.errors import ConvergenceError
 from crease.fold.observables import fold_observables
 from crease.job import Job
-from crease.scenarios.cycle.config import CycleConfig
+from crease.scenarios.cycle.config import CycleConfig, tip_creased
 from crease.scenarios.cycle.stages import (CreaseBranch, CycleRecord, crease_record, furrow_record,
                                            seed_state_index)
 
@@ -76,11 +76,6 @@ def records_to_dataset(records: list[CycleRecord], cfg: CycleConfig) -> xr.Datas
 #: V/V0 at which the inclusion counts as drained: a furrow still stable there ends the run
 #: (``no_crease_before_drained``); below it the liquid is a thin film whose collapse the model does not follow
 DRAINED = 0.1
-
-#: a fold of the free surface closer to the axis than this (ell), with the tip compressed beyond the
-#: creasing threshold, is the furrow's tip creasing while V still falls: the stable furrow ends at the
-#: last state before it (as at a loss of stability)
-TIP_FOLD = 0.01
 
 PHASES = ("furrow", "seed", "jump", "deflate", "inflate", "return", "done")
 
@@ -252,13 +247,9 @@ class CycleRun:
 
     @staticmethod
     def _tip_creased(end, last) -> bool:
-        """The furrow ended by its tip folding at the creasing compression: a fold of the surface within
-        ``TIP_FOLD`` of the axis, the tip's surface stretch of the last state before it below the flat
-        surface's creasing threshold (a fold at a tip less compressed is a failure of the mesh)."""
-        from crease.scenarios.block.config import VANISHING_STRETCH
-
-        return (end.reason == "surface_folding" and end.where is not None and end.where[0] < TIP_FOLD
-                and last is not None and last.tip_stretch < VANISHING_STRETCH)
+        """The furrow ended by its tip folding at the creasing compression (``tip_creased``)."""
+        return (end.reason == "surface_folding" and end.where is not None and last is not None
+                and tip_creased(end.where[0], last.tip_stretch))
 
     def _seed(self) -> None:
         """2. A first crease seeded on a furrow state less compressed than the creasing threshold, its
