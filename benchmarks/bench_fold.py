@@ -86,15 +86,17 @@ def child(name: str, args: list[str]) -> dict:
     run_rss = peak_rss_mb()  # the run's own peak, before the reference factorisation below
     fits = summary["fits"]
     tim = {k: sum(m.newton.timing.get(k, 0.0) for m in models)
-           for k in ("assembly", "factorisation", "solve", "residual", "factorisations")}
+           for k in ("assembly", "factorisation", "solve", "residual", "factorisations", "assemblies")}
     solver = tim["assembly"] + tim["factorisation"] + tim["solve"] + tim["residual"]
+    # every iteration made (one assembly each), those of solves that failed included
+    all_its = int(tim.pop("assemblies")) or solves["iterations"]
     out.update(
         wall_s=wall, run_peak_rss_mb=run_rss, dofs=summary["mesh"]["dofs"], meshes=len(models),
         mesh_s=sum(m.mesh_time for m in models), newton_solves=solves["solves"],
-        newton_iterations=solves["iterations"], **{f"{k}_s" if k != "factorisations" else k: v
-                                                   for k, v in tim.items()},
+        newton_iterations=solves["iterations"], all_iterations=all_its,
+        **{f"{k}_s" if k != "factorisations" else k: v for k, v in tim.items()},
         phases_s={**phases, "rest": wall - sum(phases.values())},
-        newton_s_per_iteration=solver / max(solves["iterations"], 1),
+        newton_s_per_iteration=solver / max(all_its, 1),
         stretch=summary["stretch"], fold_length=summary["fold_length"],
         cusp_exponent=fits["cusp"]["exponent"], cusp_decades=fits["cusp"]["decades"],
         traction_exponent=fits["traction"]["exponent"], traction_decades=fits["traction"]["decades"],

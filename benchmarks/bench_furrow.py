@@ -8,7 +8,8 @@ of issue 18 (``fig2-plane --final-volume 0.8``: S, M, L, 4.7k / 20k / 79k DOFs).
   alone, meshing, and from the run's ``summary.json``: assembly, factorisation, linear solves,
   residuals, the stability monitor (its share of the run and its number of calls), checkpoints and VTK,
   fits and figures;
-* the time per Newton iteration against one assembly plus one factorisation of the same tangent with
+* the time per Newton iteration (over every iteration made, those of steps cut back or discarded
+  included, whose share is reported) against one assembly plus one factorisation of the same tangent with
   the fastest direct solver NGSolve ships (UMFPACK; ``sparsecholesky`` is timed too and reported
   unusable when it returns non-finite values on this indefinite saddle-point matrix), measured on the
   same mesh at V/V0 = 0.98 (median of three);
@@ -91,11 +92,13 @@ def child(name: str, args: list[str]) -> dict:
         res = run_furrow(cfg, Path(tmp) / name, progress=False, threads=threads)
     s, t = res.summary, res.summary["timing"]
     solver = t["assembly"] + t["factorisation"] + t.get("solve", 0.0) + t["residual"]
-    its = max(int(t["newton_iterations"]), 1)
+    # every Newton iteration made, those of steps cut back or discarded included (one assembly each)
+    its = max(int(t.get("assemblies", t["newton_iterations"])), 1)
     out = {
         "wall_s": t["wall_s"], "imports_s": imports, "dofs": s["mesh"]["dofs"], "steps": s["steps"],
         "run_peak_rss_mb": peak_rss_mb(),  # the run's own, before the tangent reference below
         "newton_iterations": t["newton_iterations"], "factorisations": t.get("factorisations"),
+        "all_iterations": its, "discarded_iteration_share": 1.0 - t["newton_iterations"] / its,
         "mesh_s": t["mesh_s"], "assembly_s": t["assembly"], "factorisation_s": t["factorisation"],
         "solve_s": t.get("solve"), "residual_s": t["residual"], "stability_s": t.get("stability", 0.0),
         "stability_calls": t.get("stability_calls"), "stability_share": t.get("stability", 0.0) / t["wall_s"],

@@ -21,16 +21,18 @@ last good one.
 
 from __future__ import annotations
 
+import importlib
 import json
 import logging
 import os
 import shutil
 import signal
 import socket
+import threading
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import numpy as np
 
@@ -46,6 +48,27 @@ RESULT_FILES = (io.SUMMARY, io.BRANCH, io.CONFIG, "fields", "figures", io.CHECKP
 
 class Interrupted(KeyboardInterrupt):
     """SIGINT or SIGTERM during a job; the checkpoint is intact and the same command resumes."""
+
+
+def preload(modules: Iterable[str]) -> threading.Thread:
+    """Import ``modules`` in a background thread, started here; ``join`` it before the run uses them.
+
+    A run needs its post-processing (xarray with dask's array check, scipy.optimize, matplotlib: about a
+    second of imports) only at its end. NGSolve releases the GIL in assembly and factorisation, so
+    imports made while the run computes take no wall time of their own. A module that fails to import
+    is left for the run's own import to report where it is used."""
+    names = tuple(modules)
+
+    def load() -> None:
+        for name in names:
+            try:
+                importlib.import_module(name)
+            except Exception:  # noqa: BLE001 - reported by the run's own import of it
+                log.debug("preload of %s failed", name, exc_info=True)
+
+    thread = threading.Thread(target=load, name="crease-preload", daemon=True)
+    thread.start()
+    return thread
 
 
 def _pid_alive(pid: int) -> bool:

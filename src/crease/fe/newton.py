@@ -200,6 +200,9 @@ class Newton:
         self._out = state.vec.CreateVector()
         self.timing = {"assembly": 0.0, "factorisation": 0.0, "solve": 0.0, "residual": 0.0}
         self.inverse_name = self.options.inverse
+        #: (factorisation, free DOFs) of the tangent at the last iterate of the last solve that converged
+        #: after at least one iteration: within that iteration's correction of the solved state's tangent
+        self.last_factorisation: tuple | None = None
         self.external: np.ndarray | None = None  # nodal forces beside the Lagrangian's (release of a constraint)
         self.set_fixed(np.zeros(0, dtype=int))
 
@@ -257,6 +260,8 @@ class Newton:
         t = time.perf_counter()
         self.form.AssembleLinearization(self.state.vec)
         self.timing["assembly"] += time.perf_counter() - t
+        # one per iteration, those of solves that fail included (a solver switch re-factorises only)
+        self.timing["assemblies"] = self.timing.get("assemblies", 0) + 1
 
     def factorise(self):
         """The direct solver of the assembled tangent on the free DOFs.
@@ -330,6 +335,7 @@ class Newton:
         """
         opt = self.options
         where = f"step {step}: " if step is not None else ""
+        self.last_factorisation = None
         m, g = self.merit(border)
         m0 = m
         tol = max(opt.atol, opt.rtol * m0)
@@ -398,6 +404,8 @@ class Newton:
         report.iterations = it
         report.residual = m
         report.timing = dict(self.timing)
+        if it:
+            self.last_factorisation = (inv, self.free.copy())
         return report
 
     def _switch_solver(self, why: str) -> None:

@@ -76,8 +76,18 @@ def _scipy(mat) -> sp.csc_matrix:
 #: relative accuracy of the eigenvalues (ARPACK's ``tol``); 0 (machine precision) needs about twice
 #: the shift-invert solves for the same eigenvalues to 5 digits
 EIGEN_TOL = 1e-8
-#: the shift-invert operator's solves are refined to this relative residual (ARPACK works to EIGEN_TOL)
-OPERATOR_RTOL = 1e-12
+#: the shift-invert operator's solves are refined while their relative residual against the exact
+#: K - sigma M is above this. A factorisation whose plain solve of a probe is already below it is applied
+#: without refinement: its operator is the exact inverse of the regularised matrix, whose constrained
+#: eigenvalues differ from K's by O(REGULARISATION) (measured on a 20k-DOF furrow: 3e-9 relative, with
+#: a probe residual of 2e-10)
+OPERATOR_RTOL = 1e-9
+#: an eigenpair from a Newton iterate's factorisation is accepted when its residual against the solved
+#: state's tangent, |K x - omega M x| / |K x|, is below this (``StabilityAnalysis._eigsh_factorised``):
+#: the Rayleigh quotient's error is of the order of its square. Measured on a 20k-DOF furrow: residuals
+#: 2e-9 to 7e-7, eigenvalues equal to those of a new factorisation refined to 1e-12 within 1e-11
+#: relative, in 0.28 s against 0.41 s (plain) and 0.68 s (refined)
+FACTORISED_RTOL = 1e-5
 
 
 class _FreeOperator:
@@ -103,17 +113,21 @@ class _FreeOperator:
 class _RefinedInverse:
     """``b -> (K - sigma M)^-1 b`` on the free DOFs: the regularised ``sparsecholesky`` factorisation of
     the shifted matrix (``crease.fe.newton.regularised_cholesky``), each solve refined against the exact
-    K - sigma M to ``OPERATOR_RTOL``; UMFPACK where that does not reach 1e-12."""
+    K - sigma M to ``OPERATOR_RTOL`` unless the plain solve is that accurate already (``accurate``);
+    UMFPACK where refinement does not reach 1e-12."""
 
     def __init__(self, mat, mass: sp.spmatrix, sigma: float, free: np.ndarray, free_bits, n: int, inverse):
         self.mat, self.mass, self.sigma = _FreeOperator(mat, free, n), mass, sigma
         self.inverse = _FreeOperator(inverse, free, n)
+        self.plain = False  # set by ``accurate``: the plain solve meets OPERATOR_RTOL
 
     def residual(self, x: np.ndarray, b: np.ndarray) -> np.ndarray:
         return b - (self.mat.apply(x) - self.sigma * (self.mass @ x))
 
     def apply(self, b: np.ndarray, rtol: float = OPERATOR_RTOL) -> np.ndarray:
         x = self.inverse.apply(b)
+        if self.plain and rtol >= OPERATOR_RTOL:
+            return x
         nb = float(np.linalg.norm(b))
         last = np.inf
         for _ in range(MAX_REFINEMENTS):
@@ -126,18 +140,24 @@ class _RefinedInverse:
         return x
 
     def accurate(self, b: np.ndarray) -> bool:
+        """Whether refined solves reach 1e-12 on the probe ``b``; sets ``plain`` if the plain solve
+        meets OPERATOR_RTOL there."""
+        nb = float(np.linalg.norm(b))
+        x0 = self.inverse.apply(b)
+        self.plain = bool(np.all(np.isfinite(x0)) and np.linalg.norm(self.residual(x0, b)) <= OPERATOR_RTOL * nb)
         x = self.apply(b, REFINED_RTOL)
         r = self.residual(x, b)
-        return bool(np.all(np.isfinite(x)) and np.linalg.norm(r) <= 1e-12 * np.linalg.norm(b))
+        return bool(np.all(np.isfinite(x)) and np.linalg.norm(r) <= 1e-12 * nb)
 
 
 class StabilityAnalysis:
     """Lowest eigenvalues of the constrained Hessian of a model's Lagrangian at its current state.
 
-    Each solve factors the shifted saddle-point matrix K - sigma M with NGSolve's ``sparsecholesky``,
-    its zero pivots regularised and every solve refined (``_RefinedInverse``; UMFPACK if that fails),
-    and gives it to scipy's ``eigsh`` as its shift-invert operator, at the relative accuracy
-    ``EIGEN_TOL``, started from the last lowest mode. Between solves, :meth:`estimate` follows the
+    Each solve gives scipy's ``eigsh`` a shift-invert operator, at the relative accuracy ``EIGEN_TOL``,
+    started from the last lowest mode: the factorisation of the last Newton iterate where the caller
+    passes it (its pairs corrected to the solved state, ``_eigsh_factorised``), else a factorisation of
+    the shifted saddle-point matrix K - sigma M with NGSolve's ``sparsecholesky``, its zero pivots
+    regularised and its solves refined where needed (``_RefinedInverse``; UMFPACK if that fails). Between solves, :meth:`estimate` follows the
     eigenvalues of the last modes to first order at the cost of three matrix-vector products.
     """
 
@@ -172,6 +192,28 @@ class StabilityAnalysis:
             for dof in vx.GetDofNrs(vtx):
                 self._vx_points[dof] = vtx.point
 
+    def _eigsh_factorised(self, inverse):
+        """The ``self.k`` eigenvalues nearest zero with ``inverse``, a factorisation of a tangent near the
+        one in the Lagrangian's matrix, applied without refinement, then corrected to that matrix by
+        their Rayleigh quotients (stationary at eigenpairs of the saddle-point pencil: the error is of
+        second order in the tangents' difference); None when a corrected pair's residual
+        |K x - omega M x| exceeds ``FACTORISED_RTOL`` |K x|."""
+        n = self.model.space.ndof
+        plain = _FreeOperator(inverse, self.free, n)
+        op = sla.LinearOperator((self.free.size,) * 2, matvec=plain.apply, dtype=float)
+        stiffness = _FreeOperator(self.model.lagrangian.mat, self.free, n)
+        v0 = self._modes[:, 0] if self._modes is not None and self._modes.shape[0] == self.free.size else None
+        _, vecs = sla.eigsh(stiffness.linear_operator(), k=self.k, M=self.mass, sigma=0.0, which="LM", OPinv=op,
+                            tol=EIGEN_TOL, v0=v0)
+        self.model.lagrangian.AssembleLinearization(self.model.state.vec)
+        kx = np.column_stack([stiffness.apply(x) for x in vecs.T])
+        mx = self.mass @ vecs
+        vals = np.einsum("ij,ij->j", vecs, kx) / np.einsum("ij,ij->j", vecs, mx)
+        residual = np.linalg.norm(kx - mx * vals, axis=0) / np.linalg.norm(kx, axis=0)
+        if not np.all(np.isfinite(residual)) or residual.max() > FACTORISED_RTOL:
+            return None
+        return vals, vecs
+
     def _eigsh(self, sigma: float, k: int | None = None):
         """The ``k`` (default ``self.k``) eigenvalues nearest ``sigma`` of the tangent assembled in the
         Lagrangian's matrix."""
@@ -199,6 +241,7 @@ class StabilityAnalysis:
             vals -= sigma * self._mass_values
             try:
                 refined.inverse = _FreeOperator(mat.Inverse(self._free_bits, inverse="umfpack"), self.free, n)
+                refined.plain = False
             finally:
                 vals[:] = saved
         op = sla.LinearOperator((self.free.size,) * 2, matvec=refined.apply, dtype=float)
@@ -207,17 +250,25 @@ class StabilityAnalysis:
         return sla.eigsh(stiffness, k=k or self.k, M=self.mass, sigma=sigma, which="LM", OPinv=op, tol=EIGEN_TOL,
                          v0=v0)
 
-    def __call__(self, track_shift: float | None = None) -> StabilityReport:
+    def __call__(self, track_shift: float | None = None, factorisation: tuple | None = None) -> StabilityReport:
         """The eigenvalues nearest zero; with ``track_shift`` (< 0, mu/ell^2) also those nearest it.
 
-        The second shift-invert solve follows an unstable mode that has left the window about zero
-        (a sharp tip's, whose eigenvalue falls like -mu kappa^2): every eigenvalue in
-        (2 track_shift, 0) is nearer to ``track_shift`` than the positive ones are.
+        ``factorisation``: ``Newton.last_factorisation`` of the solve that reached this state, whose
+        factorisation of the last iterate's tangent is then the shift-invert operator
+        (``_eigsh_factorised``) in place of a new one; a new one is made if the pairs it gives do not
+        pass their residual check. The second shift-invert solve follows an unstable mode that has
+        left the window about zero (a sharp tip's, whose eigenvalue falls like -mu kappa^2): every
+        eigenvalue in (2 track_shift, 0) is nearer to ``track_shift`` than the positive ones are.
         """
         m = self.model
-        m.lagrangian.AssembleLinearization(m.state.vec)
-        # shift slightly below zero so that a singular (marginal) state is not the shift itself
-        vals, vecs = self._eigsh(-1e-6)
+        found = None
+        if factorisation is not None and np.array_equal(factorisation[1], self._free_mask):
+            found = self._eigsh_factorised(factorisation[0])
+        if found is None:
+            m.lagrangian.AssembleLinearization(m.state.vec)
+            # shift slightly below zero so that a singular (marginal) state is not the shift itself
+            found = self._eigsh(-1e-6)
+        vals, vecs = found
         if track_shift is not None and track_shift < 0:
             # only the eigenvalue nearest the shift, the followed mode: the next ones there are the
             # positive eigenvalues, all about as far from it, which ARPACK separates slowly (measured:

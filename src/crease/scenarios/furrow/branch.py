@@ -305,7 +305,8 @@ class FurrowBranch:
     def _lowest_eigenvalue(self, kappa: float) -> float:
         """The lowest constrained eigenvalue of the current state (and where its mode is largest)."""
         t = time.perf_counter()
-        report = self.stability(track_shift=self._tracking_shift(kappa))
+        report = self.stability(track_shift=self._tracking_shift(kappa),
+                                factorisation=self.solver.last_factorisation)
         self.timing["stability"] += time.perf_counter() - t
         self.timing["stability_calls"] = self.timing.get("stability_calls", 0) + 1
         self._mode_location = report.mode_location

@@ -10,19 +10,25 @@ import logging
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-import xarray as xr
 
 from crease import io
 from crease.errors import WriteError
-from crease.job import Job
+from crease.job import Job, preload
 from crease.scenarios.furrow.config import FurrowConfig
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 log = logging.getLogger(__name__)
 
 KIND = "furrow"
+#: what the end of a run imports (branch.nc, fits, figures), loaded while it computes (``preload``);
+#: ``dask.array`` is what xarray imports to check its first variable
+POSTPROCESSING = ("xarray", "dask.array", "xarray.backends", "h5netcdf", "crease.analysis.furrow",
+                  "crease.plots.furrow")
 
 
 @dataclass
@@ -104,6 +110,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
 
     cfg = config or FurrowConfig.from_preset("fig2")
     t_start = time.perf_counter()
+    loading = preload(POSTPROCESSING)
     job = Job.of(KIND, cfg, out, force=force, threads=threads)
     with job:
         if job.status == "done":
@@ -164,6 +171,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
         vtk.write(records[-1].step)
 
         t_post = time.perf_counter()
+        loading.join()
         io.write_dataset_atomic(job.run.branch, records_to_dataset(records, cfg))
         # fits and figures are made from the saved branch, as any later analysis would make them
         ds = io.read_dataset(job.run.branch)
