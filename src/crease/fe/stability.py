@@ -157,8 +157,9 @@ class StabilityAnalysis:
     started from the last lowest mode: the factorisation of the last Newton iterate where the caller
     passes it (its pairs corrected to the solved state, ``_eigsh_factorised``), else a factorisation of
     the shifted saddle-point matrix K - sigma M with NGSolve's ``sparsecholesky``, its zero pivots
-    regularised and its solves refined where needed (``_RefinedInverse``; UMFPACK if that fails). Between solves, :meth:`estimate` follows the
-    eigenvalues of the last modes to first order at the cost of three matrix-vector products.
+    regularised and its solves refined where needed (``_RefinedInverse``; UMFPACK if that fails).
+    Between solves, :meth:`estimate` follows the eigenvalues of the last modes to first order at the
+    cost of three matrix-vector products.
     """
 
     def __init__(self, model, n_eigenvalues: int = 3):
