@@ -161,3 +161,55 @@ def test_surface_layer_mesh_keeps_the_boundaries_and_its_element_size():
             sizes.append(max(np.linalg.norm(q[i] - q[j]) for i, j in ((0, 1), (1, 2), (2, 0))))
     assert len(sizes) > 20
     assert max(sizes) < 1.5 * 0.02  # without the layer they grow with depth at netgen's grading
+
+
+def test_the_compressible_solid_recovers_from_an_inverted_element():
+    """A carried state may invert an element: the compressible solid's -ln J is continued below
+    ``LOG_FLOOR`` (value, slope and curvature of ln J there; finite for J <= 0), so that Newton can start
+    from such a state. From a slightly inverted guess it returns to the homogeneous closed form; a guess
+    inverted further, from which Newton converges with the element left inverted (an equilibrium of
+    the continuation only), is refused as not the solid's."""
+    from crease.errors import ConvergenceError
+    from crease.fe.materials import LOG_FLOOR, _log_continued
+
+    h = 1e-7
+    for j in (LOG_FLOOR - h, LOG_FLOOR + h):
+        assert _log_continued(j) == pytest.approx(math.log(j), rel=1e-12)
+    assert math.isfinite(float(_log_continued(-1.0)))
+
+    material = CompressibleNeoHookean(bulk_modulus=10.0)
+
+    def carried(bubble):
+        """The homogeneous state of stretch 0.7 with ``bubble`` added to the u_y edge bubble nearest the
+        centre: a curved element, inverted at some of its points beyond about 0.87."""
+        mesh, a, gf = _block("plane", material)
+        solver = Newton(a, gf, inadmissible=lambda: _below_floor(mesh, gf, LOG_FLOOR))
+        for lam in np.linspace(1, 0.7, 4)[1:]:
+            uxe, uye, _, _ = _exact("plane", lam, material)
+            gf.components[0].Set(uxe)
+            solver.solve()
+        edges = list(mesh.edges)
+        mids = np.array([np.mean([mesh.vertices[v.nr].point for v in e.vertices], axis=0) for e in edges])
+        k = int(np.argmin(np.hypot(mids[:, 0] - 0.7, mids[:, 1] - 0.5)))
+        gf.vec.FV().NumPy()[gf.space.components[1].GetDofNrs(edges[k])[0] + gf.space.Range(1).start] += bubble
+        return mesh, gf, solver, uxe, uye
+
+    for bubble, recovers in ((0.9, True), (1.0, False)):
+        mesh, gf, solver, uxe, uye = carried(bubble)
+        assert _below_floor(mesh, gf, 0.0) is not None  # the guess inverts part of the body
+        J = ngs.Det(in_plane_gradient(gf.components[0], gf.components[1]))
+        assert not math.isfinite(ngs.Integrate(ngs.log(J), mesh))  # the solid's own -ln J: no residual
+        if recovers:
+            solver.solve()
+            err = lambda f, e: math.sqrt(ngs.Integrate((f - e) ** 2, mesh))  # noqa: E731
+            assert err(gf.components[0], uxe) < 1e-11 and err(gf.components[1], uye) < 1e-11
+        else:  # Newton converges with the element still inverted: an equilibrium of the continuation
+            with pytest.raises(ConvergenceError, match="not the solid's: det F is below"):
+                solver.solve()
+
+
+def _below_floor(mesh, gf, floor):
+    """Body.inadmissible on a bare block: the reference area where det F < floor, as a reason, or None."""
+    J = ngs.Det(in_plane_gradient(gf.components[0], gf.components[1]))
+    area = ngs.Integrate(ngs.IfPos(floor - J, 1.0, 0.0), mesh)
+    return f"det F is below {floor:g} on a reference area of {area:.3g}" if area > 0 else None

@@ -57,7 +57,20 @@ class Body:
         self.add(surface_energy_density(self.geometry, gamma, self.trial[0], self.trial[1]) * ngs.ds(boundary))
 
     def newton(self, options: NewtonOptions | None = None) -> Newton:
-        return Newton(self.lagrangian, self.state, options)
+        """Newton's method on the Lagrangian, its converged states checked by :meth:`inadmissible`."""
+        return Newton(self.lagrangian, self.state, options, inadmissible=self.inadmissible)
+
+    def inadmissible(self) -> str | None:
+        """Why the current state is not one of the solid's, or None: part of the body below the
+        material's ``volume_floor`` in J, where its energy is a continuation (an element inverted by a
+        carried state, left inverted)."""
+        floor = self.material.volume_floor
+        if floor is None:
+            return None
+        area = ngs.Integrate(ngs.IfPos(floor - self.det_F(), 1.0, 0.0), self.mesh)
+        if area > 0:
+            return f"det F is below {floor:g} on a reference area of {area:.3g}"
+        return None
 
     # --- the state -----------------------------------------------------------------------------
     @property

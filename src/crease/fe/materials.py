@@ -11,14 +11,15 @@ material here has that modulus mu. The mixed (displacement/pressure) density is
 
 The in-plane Cauchy stress is ``sigma = a b + c b^2 - s I`` (b = F F^T) with the coefficients of
 ``stress_coefficients``. A new material is a class with ``mu``, ``energy_density(i1, i2, j)``,
-``mixed_density(i1, i2, j, p)``, ``stress_coefficients(i1, i2, j, p)`` and ``plane_strain(stretch)``.
+``mixed_density(i1, i2, j, p)``, ``stress_coefficients(i1, i2, j, p)``, ``plane_strain(stretch)`` and
+``volume_floor`` (the J below which its density is a continuation, not the solid's: None if none).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple, Union
+from typing import ClassVar, NamedTuple, Union
 
 import numpy as np
 
@@ -32,6 +33,25 @@ def _log(x):
     import ngsolve as ngs
 
     return ngs.log(x)
+
+
+#: below this volume ratio the compressible solid's -ln J is continued by its second-order Taylor
+#: polynomial about it (``_log_continued``): finite and convex for every J, so that Newton can start
+#: from a carried state that inverts an element; equilibria stay far above it
+LOG_FLOOR = 1e-3
+
+
+def _log_continued(j, floor: float = LOG_FLOOR):
+    """ln J for J >= ``floor``; below, ln a + (J - a)/a - (J - a)^2/(2 a^2) (a = ``floor``): the same
+    value, slope and curvature at a, finite for J <= 0."""
+    if isinstance(j, (int, float, np.ndarray, np.floating)):
+        j = np.asarray(j, dtype=float)
+        below = np.minimum(j - floor, 0.0)
+        return np.log(np.maximum(j, floor)) + below / floor - below**2 / (2.0 * floor**2)
+    import ngsolve as ngs
+
+    below = ngs.IfPos(j - floor, 0.0, j - floor)
+    return ngs.log(ngs.IfPos(j - floor, j, floor)) + below / floor - below * below / (2.0 * floor**2)
 
 
 class PlaneStrain(NamedTuple):
@@ -49,6 +69,7 @@ class Incompressible:
     """Mixed density ``W(I1, I2) - p (J - 1)``; sigma = 2 (W_1 + I1 W_2) b - 2 W_2 b^2 - p I (J = 1)."""
 
     mu: float
+    volume_floor: ClassVar[float | None] = None  # W(I1, I2) has no barrier in J
 
     def dW_dI2(self, i1, i2, j):
         return 0.0 * i1
@@ -153,6 +174,8 @@ class CompressibleNeoHookean:
 
     mu: float = 1.0
     bulk_modulus: float = 100.0
+    #: -ln J is continued below this J (``_log_continued``): an equilibrium must lie above it
+    volume_floor: ClassVar[float] = LOG_FLOOR
 
     def __post_init__(self) -> None:
         if not (self.bulk_modulus > 2.0 * self.mu / 3.0):  # also refuses NaN; inf is incompressible
@@ -166,11 +189,12 @@ class CompressibleNeoHookean:
     def energy_density(self, i1, i2, j):
         """The eliminated density (infinite for J != 1 when K = inf)."""
         lame = math.inf if self.compliance == 0.0 else 1.0 / self.compliance
-        return 0.5 * self.mu * (i1 - 3.0 - 2.0 * _log(j)) + 0.5 * lame * (j - 1.0) ** 2
+        return 0.5 * self.mu * (i1 - 3.0 - 2.0 * _log_continued(j)) + 0.5 * lame * (j - 1.0) ** 2
 
     def mixed_density(self, i1, i2, j, p):
         q = p - self.mu
-        return 0.5 * self.mu * (i1 - 3.0) - self.mu * _log(j) - q * (j - 1.0) - 0.5 * self.compliance * q * q
+        return (0.5 * self.mu * (i1 - 3.0) - self.mu * _log_continued(j) - q * (j - 1.0)
+                - 0.5 * self.compliance * q * q)
 
     def stress_coefficients(self, i1, i2, j, p):
         return self.mu / j, 0.0 * i1, p - self.mu + self.mu / j

@@ -188,8 +188,11 @@ class Newton:
     to new values with a consistent predictor and solves.
     """
 
-    def __init__(self, form: ngs.BilinearForm, state: ngs.GridFunction, options: NewtonOptions | None = None):
+    def __init__(self, form: ngs.BilinearForm, state: ngs.GridFunction, options: NewtonOptions | None = None,
+                 *, inadmissible: Callable[[], str | None] | None = None):
         self.form = form
+        #: called at a converged state: a reason why it is not a state of the solid (raises), or None
+        self.inadmissible = inadmissible
         self.state = state
         self.options = options or NewtonOptions()
         fd = state.space.FreeDofs()
@@ -404,6 +407,9 @@ class Newton:
         report.iterations = it
         report.residual = m
         report.timing = dict(self.timing)
+        why = self.inadmissible() if self.inadmissible is not None else None
+        if why is not None:
+            raise ConvergenceError(f"{where}Newton converged to a state that is not the solid's: {why}", step=step)
         if it:
             self.last_factorisation = (inv, self.free.copy())
         return report

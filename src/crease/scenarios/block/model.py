@@ -40,7 +40,7 @@ import ngsolve as ngs
 
 from crease.fe.body import Body
 from crease.fe.contact import ContactSurface
-from crease.fe.newton import Border, Newton, NewtonOptions
+from crease.fe.newton import Border, NewtonOptions
 from crease.errors import ConvergenceError
 from crease.fold.creased import CreasedBody, solved_on_a_mesh
 from crease.geometry.block import BlockDomain, block_mesh
@@ -112,7 +112,7 @@ class CreaseModel(CreasedBody):
         self.wall_dofs = np.array(sorted(self.vx.GetDofNrs(ngs.NodeId(ngs.VERTEX, v))[0] for v in wall), dtype=int)
         self.wall_bubbles = np.array(sorted(wall_all - set(self.wall_dofs.tolist())), dtype=int)
         self.options = options or NewtonOptions(atol=1e-12, rtol=1e-11, max_iterations=40, inverse="umfpack")
-        self.newton = Newton(self.lagrangian, self.state, self.options)
+        self.newton = self.body.newton(self.options)
         self.stretch = 1.0
         self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
         self.rescaled_from: tuple[float, float] | None = None  # (X_C, lambda) of the crease rescaled to this

@@ -36,7 +36,7 @@ import ngsolve as ngs
 from crease.errors import ConvergenceError
 from crease.fe.continuation import Continuation, StepControl, StopInfo
 from crease.fe.energy import deformed_line_element
-from crease.fe.newton import Border, Newton, NewtonOptions
+from crease.fe.newton import Border, NewtonOptions
 from crease.fe.stability import StabilityAnalysis, element_vertices
 from crease.scenarios.furrow.model import InclusionModel
 from crease.scenarios.furrow.observables import SurfaceSampler, deflection, surface_stretch, tip_curvature
@@ -136,7 +136,7 @@ class FurrowBranch:
         self.model = model
         # the regularised LDL^T with refined solves (crease.fe.newton.REGULARISATION): on the furrow's
         # tangent 1.5-2x faster to factor and 4x faster to solve than UMFPACK, the fallback
-        self.solver = Newton(model.lagrangian, model.state, NewtonOptions(inverse="sparsecholesky"))
+        self.solver = model.body.newton(NewtonOptions(inverse="sparsecholesky"))
         self.steps = StepControl(size=initial_step, max=max_step, min=min_step, locate=locate_tolerance)
         self.continuation = Continuation(self, self.steps, max_steps=max_steps)
         self.sampler = SurfaceSampler.for_mesh(model.mesh, model.domain.thickness)

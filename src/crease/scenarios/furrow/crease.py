@@ -21,7 +21,7 @@ import numpy as np
 from crease.errors import ConvergenceError
 from crease.fe.contact import ContactSurface
 from crease.fe.materials import Material, NeoHookean
-from crease.fe.newton import Border, Newton, NewtonOptions
+from crease.fe.newton import Border, NewtonOptions
 from crease.fe.transfer import interpolate
 from crease.fold.creased import CreasedBody, solved_on_a_mesh
 from crease.fold.observables import edge_intensity
@@ -68,7 +68,7 @@ class InclusionCrease(CreasedBody):
         self.fold_nodes = self.contact.vertex_X <= self._xc * (1 + 1e-9)
         self.cusp_vertex = int(np.argmin(np.abs(self.contact.vertex_X - self._xc)))
         self.options = options or NewtonOptions(atol=1e-11, rtol=1e-11, max_iterations=40)
-        self.newton = Newton(self.lagrangian, self.state, self.options)
+        self.newton = self.body.newton(self.options)
         self.last_solve: dict | None = None
 
     # --- the creased-model interface of crease.fold.observables --------------------------------
