@@ -1,7 +1,8 @@
 """Benchmark: ``crease fold``, each run in its own process, and where its time and memory go.
 
-Cases: the default (L = H/320, the paper's Fig. 4; target: under 40 s on 2 cores, and the cusp over 4
-decades) and two larger creases, L = H/80 and H/160, for the fit of time ~ DOFs^p (and memory ~ DOFs^q)
+Cases: the default (L = H/320, the paper's Fig. 4; target: the command under 40 s on 2 cores, ``command_s``:
+the process less the reference timing of the tangent after the run; and the cusp over 4 decades)
+and two larger creases, L = H/80 and H/160, for the fit of time ~ DOFs^p (and memory ~ DOFs^q)
 over three sizes. Each run goes through ``crease.scenarios.block.job.run_fold`` as a user's would, in a
 fresh process (``_child.measure``). The breakdown is collected from every ``CreaseModel`` the run makes
 (one per mesh): the number of meshes and the meshing time, Newton solves, iterations and
@@ -101,8 +102,10 @@ def child(name: str, args: list[str]) -> dict:
         cusp_exponent=fits["cusp"]["exponent"], cusp_decades=fits["cusp"]["decades"],
         traction_exponent=fits["traction"]["exponent"], traction_decades=fits["traction"]["decades"],
     )
+    t = time.perf_counter()
     ref = tangent_timings(models[-1].newton)
     out["tangent_reference"] = ref
+    out["reference_s"] = time.perf_counter() - t  # not part of a user's command: left out of command_s
     out["per_iteration_ratio"] = out["newton_s_per_iteration"] / (ref["assembly_s"] + ref["umfpack_factor_s"])
     return out
 
@@ -111,7 +114,9 @@ def run_case(name: str) -> dict:
     res = measure("bench_fold", name)
     if "error" in res or name != "fold_default":
         return res
-    res.update(target_s=TARGET_S, target_decades=4.0, target_met=bool(res["process_wall_s"] < TARGET_S))
+    # the command as a user runs it: the process without the reference timing of the tangent after the run
+    res["command_s"] = res["process_wall_s"] - res["reference_s"]
+    res.update(target_s=TARGET_S, target_decades=4.0, target_met=bool(res["command_s"] < TARGET_S))
     # fails only when the crease is wrong or far slower than before (the previous bound, 120 s)
     res["passed"] = bool(res["cusp_decades"] >= 4.0 and res["wall_s"] < 120.0)
     return res
