@@ -5,10 +5,12 @@ stable. The run stops with that reason, writes the furrow it computed, and deter
 import json
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from crease.scenarios.cycle.config import CycleConfig
 from crease.scenarios.cycle.job import BRANCH_CODES, DRAINED, run_cycle
+from crease.scenarios.furrow.branch import MIN_DET_F
 
 
 def test_small_inclusion_drains_before_the_furrow_ends(tmp_path):
@@ -28,3 +30,11 @@ def test_small_inclusion_drains_before_the_furrow_ends(tmp_path):
     assert np.nanmin(ds.tip_stretch.values) > 0.9
     for key in ("d_b", "d_maxwell", "d0", "fold_length_at_db"):
         assert on_disk["transition"].get(key) is None
+    # the last furrow state with its measured monitors, the same state as branch.nc's last
+    last = on_disk["transition"]["furrow_last"]
+    assert last["reason"] == "target_reached"
+    assert last["volume_fraction"] == pytest.approx(v[-1], abs=1e-12)
+    assert last["d_over_ell"] == pytest.approx(ds.d.values[-1] / cfg.ell, rel=1e-9)
+    assert last["tip_stretch"] == pytest.approx(ds.tip_stretch.values[-1], rel=1e-9)
+    assert last["min_det_F"] > MIN_DET_F and 0 < last["wall_min_stretch"] < 1
+    assert "furrow_control_turns" not in on_disk["transition"]

@@ -214,6 +214,9 @@ class CycleRun:
                      f"kappa*ell {rec.kappa:.3g}")
 
         end = branch.run(prev=recs[0], on_step=furrow_step)
+        self.transition["furrow_last"] = furrow_last(recs[-1], end)
+        if branch.control_turns:  # the tip stretch passed a minimum: the furrow went on in V
+            self.transition["furrow_control_turns"] = branch.control_turns
         self.furrow_states = np.array(states)
         self.furrow_volumes = np.array([r.volume for r in recs])
         self._states_file.parent.mkdir(parents=True, exist_ok=True)
@@ -398,6 +401,16 @@ def run_cycle(config: CycleConfig | None = None, out: str | Path = "runs/cycle",
                    "resumed_from_step": run.resumed_from,
                    "timing": timing, "versions": io.versions()}
         return job.finish(summary)
+
+
+def furrow_last(rec, end) -> dict:
+    """The furrow's last state and how its branch ended (``transition.furrow_last``): where a run ends
+    without a crease, its measured reason (the wall's hoop stretch, an element's det F, the tip stretch)."""
+    return {"reason": end.reason, "volume_fraction": rec.volume_fraction, "d_over_ell": rec.d,
+            "kappa_ell": rec.kappa, "tip_stretch": rec.tip_stretch, "wall_min_stretch": rec.wall_min_stretch,
+            "min_det_F": rec.min_det_F, "foot_min_det_F": rec.foot_min_det_F,
+            "min_surface_stretch": rec.min_surface_stretch,
+            "where": list(end.where) if end.where is not None else None}
 
 
 def fold_length_at_volume(path: list[CycleRecord], volume_fraction: float) -> float:

@@ -6,7 +6,10 @@ volume of the shrunk wall); a deflating liquid inclusion is followed, after its 
 the tip deflection d (or the surface stretch next to the tip), so that limit points of V are passed.
 Each step is predicted by linear extrapolation of the last two states (secant predictor); a bordered
 step that reaches ``final_volume`` is followed by one volume-controlled solve onto it. After each
-converged step the monitors look for the reasons a furrow run ends *before* Newton fails:
+converged step the monitors look for the reasons a furrow run ends *before* Newton fails. Under tip
+control, Newton failing at the smallest step while V still falls and has passed no minimum (a minimum of
+the tip stretch: the broad dimple over a small inclusion; or the wall collapsing under a tip that
+hardly moves) ends no run: the furrow goes on under volume control (``control_turns``). The stop reasons:
 
 ``wall_instability``   an element at the inclusion wall has (nearly) inverted: the wall creases
 ``surface_folding``    the free surface folds at the mesh scale (local surface stretch collapses, or a
@@ -18,7 +21,8 @@ converged step the monitors look for the reasons a furrow run ends *before* Newt
 ``limit_point``        d reaches a maximum under deflection control (the tip sharpens at a fixed d)
 ``volume_minimum``     V passed its first minimum (with ``stop_at_volume_minimum``: the end of the furrow
                        that a volume-controlled experiment follows)
-``solver_failure``     Newton failed at the smallest step with no monitor triggered
+``solver_failure``     Newton failed at the smallest step with no monitor triggered (under tip control
+                       before a minimum of V: under volume control too)
 ``max_steps``          the step budget ran out
 """
 
@@ -63,6 +67,9 @@ TIP_CONTROL_X = 1e-3
 #: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
 #: the start of the branch (at the turning points measured, 30 to several hundred times).
 TURNING_RATIO = 20.0
+#: Where tip control stalls with V still falling, the furrow goes on under volume control, from a step
+#: of this size in V/V0 (or the last step's, if larger)
+TURN_STEP = 0.005
 #: Once a mode has gone unstable, the stability solve also looks near -TRACK_SHIFT kappa^2 (ell = 1).
 TRACK_SHIFT = 0.05
 #: Between the regular stability checks, one is made whenever kappa has grown by this factor since the
@@ -166,6 +173,8 @@ class FurrowBranch:
         # stop at the first minimum of V: where a volume-controlled furrow jumps (the cycle's d_b)
         self.stop_at_volume_minimum = stop_at_volume_minimum
         self.instabilities: list[dict] = []
+        # where tip control stalled with V still falling and the volume took over the control
+        self.control_turns: list[dict] = []
         self._jump_from: int | None = None
         self._last_step = initial_step
         self.stability = StabilityAnalysis(model)
@@ -545,6 +554,7 @@ class FurrowBranch:
                 "scale": getattr(self, "_scale", 1.0), "v_target": float(self.model.v_target.Get()),
                 "border_target": self.border.target if self.border is not None else None,
                 "limit_points": self.limit_points, "instabilities": self.instabilities,
+                "control_turns": self.control_turns,
                 "s": getattr(self, "_s", 0.0), "hist": getattr(self, "_hist", None),
                 "unstable_mode": list(self._unstable_mode) if self._unstable_mode else None,
                 "jump_from": self._jump_from, "last_step": self._last_step, "eig_max": self._eig_max,
@@ -572,6 +582,7 @@ class FurrowBranch:
         self._scale = state["scale"]
         self.limit_points = list(state["limit_points"])
         self.instabilities = list(state["instabilities"])
+        self.control_turns = list(state.get("control_turns", []))
         self._s = state["s"]
         self._hist = [tuple(h) for h in state["hist"]] if state["hist"] else None
         self._unstable_mode = tuple(state["unstable_mode"]) if state["unstable_mode"] else None
@@ -677,6 +688,9 @@ class FurrowBranch:
         turn = self._turning_in_d(prev)
         if turn is not None:
             return turn
+        if self._volume_still_falls(prev):
+            self._to_volume_control(prev, steps)
+            return None
         return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
                         details={"last_volume_fraction": prev.volume_fraction, "control": self.mode})
 
@@ -709,8 +723,8 @@ class FurrowBranch:
 
     def advance(self, rec: StepRecord, prev: StepRecord) -> None:
         self._approach = self._approach or self._within_reach(rec, prev)
-        if self.mode == "volume" and self.control_kind in ("deflection", "tip", "arclength"):
-            self._switch_to_bordered(prev, rec)
+        if self.mode == "volume" and self.control_kind in ("deflection", "tip", "arclength") and not self.control_turns:
+            self._switch_to_bordered(prev, rec)  # after the first volume step (not after a turn to V)
         elif self._slope0 is None and rec.d > prev.d:
             self._slope0 = (prev.tip_stretch - rec.tip_stretch) / (rec.d - prev.d)
         self._before = prev
@@ -747,6 +761,45 @@ class FurrowBranch:
                         {"d_over_ell": prev.d, "volume_fraction": prev.volume_fraction,
                          "kappa_ell": prev.kappa, "tip_stretch": prev.tip_stretch,
                          "dlambda_dd": dlam / max(dd, 1e-300), "dlambda_dd_initial": self._slope0})
+
+    def _volume_still_falls(self, prev: StepRecord) -> bool:
+        """Tip control has stalled where V still falls and has passed no minimum: V can take over.
+
+        Tip control is there to pass the minimum of V (d_b); before it, V is as good a control, and
+        the volume-constrained state is followed where prescribing the tip stretch no longer can be:
+        at a minimum of the tip stretch (``_turning_in_tip``), or where the tip hardly moves while
+        the inclusion wall collapses."""
+        if self.mode != "tip" or self.inflating or self.limit_points or self._before is None:
+            return False
+        return self._before.volume_fraction > prev.volume_fraction
+
+    def _turning_in_tip(self, prev: StepRecord) -> bool:
+        """Whether the tip stretch is at a minimum (V still falling): over the last two accepted steps
+        it falls ``TURNING_RATIO`` times more slowly per unit V/V0 than over the first step under tip
+        control (``_scale``). The broad dimple over a small inclusion does so; no tip stretch beyond
+        it can be prescribed, so Newton fails there at every step size."""
+        if self._before is None or not getattr(self, "_scale", 0.0) > 0:
+            return False
+        dv = self._before.volume_fraction - prev.volume_fraction
+        dlam = self._before.tip_stretch - prev.tip_stretch
+        return dv > 0 and dlam < dv * self._scale / TURNING_RATIO
+
+    def _to_volume_control(self, prev: StepRecord, steps: StepControl) -> None:
+        """Go on from ``prev`` under volume control (``_volume_still_falls``), recorded in
+        ``control_turns`` with its cause. The secant predictor goes on from the last two states,
+        their V the control."""
+        m = self.model
+        dv = self._before.volume_fraction - prev.volume_fraction
+        cause = "tip_stretch_minimum" if self._turning_in_tip(prev) else "tip_control_stalls"
+        self.control_turns.append({"step": prev.step, "volume_fraction": prev.volume_fraction, "d_over_ell": prev.d,
+                                   "tip_stretch": prev.tip_stretch, "wall_min_stretch": prev.wall_min_stretch,
+                                   "min_det_F": prev.min_det_F, "cause": cause, "from": self.mode, "to": "volume"})
+        log.info("tip control stalls at V/V0 = %.6g, tip stretch %.6g (%s): going on under volume control",
+                 prev.volume_fraction, prev.tip_stretch, cause)
+        self.mode = "volume"
+        self._prev_load = self._prev_vt / m.reference_volume  # the state before prev, in V/V0
+        m.v_target.Set(prev.volume_fraction * m.reference_volume)
+        steps.size = min(self.max_step, max(dv, TURN_STEP))
 
     def _land_on_volume(self, rec: StepRecord, step: int) -> StepRecord | None:
         """Finish a deflection-controlled run exactly on ``final_volume`` (one volume-controlled solve)."""

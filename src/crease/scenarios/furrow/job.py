@@ -193,6 +193,7 @@ def run_furrow(config: FurrowConfig | None = None, out: str | Path = "runs/furro
             "control": branch.control_kind,
             "limit_points": branch.limit_points,
             "instabilities": branch.instabilities,
+            "control_turns": branch.control_turns,
             "final": {"volume_fraction": last.volume_fraction, "d_over_ell": last.d, "kappa_ell": last.kappa,
                       "pressure_over_mu": last.pressure},
             "fits": fits,
