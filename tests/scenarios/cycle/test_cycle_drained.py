@@ -32,7 +32,7 @@ def test_small_inclusion_drains_before_the_furrow_ends(tmp_path):
         assert on_disk["transition"].get(key) is None
     # the last furrow state with its measured monitors, the same state as branch.nc's last
     last = on_disk["transition"]["furrow_last"]
-    assert last["reason"] == "target_reached"
+    assert last["stop_reason"] == "target_reached"
     assert last["volume_fraction"] == pytest.approx(v[-1], abs=1e-12)
     assert last["d_over_ell"] == pytest.approx(ds.d.values[-1] / cfg.ell, rel=1e-9)
     assert last["tip_stretch"] == pytest.approx(ds.tip_stretch.values[-1], rel=1e-9)

@@ -405,8 +405,10 @@ def run_cycle(config: CycleConfig | None = None, out: str | Path = "runs/cycle",
 
 def furrow_last(rec, end) -> dict:
     """The furrow's last state and how its branch ended (``transition.furrow_last``): where a run ends
-    without a crease, its measured reason (the wall's hoop stretch, an element's det F, the tip stretch)."""
-    return {"reason": end.reason, "volume_fraction": rec.volume_fraction, "d_over_ell": rec.d,
+    without a crease, its measured reason (the wall's hoop stretch, an element's det F, the tip stretch).
+    The branch's stop is ``stop_reason`` (not ``reason``, which a study reads as why a number beside it
+    is not determined)."""
+    return {"stop_reason": end.reason, "volume_fraction": rec.volume_fraction, "d_over_ell": rec.d,
             "kappa_ell": rec.kappa, "tip_stretch": rec.tip_stretch, "wall_min_stretch": rec.wall_min_stretch,
             "min_det_F": rec.min_det_F, "foot_min_det_F": rec.foot_min_det_F,
             "min_surface_stretch": rec.min_surface_stretch,
