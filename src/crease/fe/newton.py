@@ -465,6 +465,20 @@ class Newton:
     def _history_text(report: NewtonReport) -> str:
         return "merits " + ", ".join(f"{h['merit']:.2e}" for h in report.history[-8:])
 
+    def response(self, load_gradient: np.ndarray) -> np.ndarray:
+        """dx/dlambda of the equilibrium R(x, lambda) = 0 at the current state, for the load gradient
+        ``load_gradient`` = dR/dlambda at fixed x: -K_ff^-1 b_f on the free DOFs, 0 on the fixed ones
+        (the tangent assembled here). A border's constraint c gives its control's rate c . dx/dlambda:
+        zero where that control turns along the branch (its bordered Jacobian is singular there)."""
+        self._assemble()
+        z, lin = self._solve_checked(self.factorise(), load_gradient)
+        if lin > LINEAR_RTOL:
+            self._switch_solver(f"response: linear residual {lin:.1e}")
+            z, lin = self._solve_checked(self.factorise(), load_gradient)
+        if not lin <= LINEAR_RTOL:
+            raise ConvergenceError(f"response: the linear solve failed (relative residual {lin:.1e})")
+        return -np.where(self.free, z, 0.0)
+
     # --- fixed DOFs that move ------------------------------------------------------------------
     def predict(self, delta: np.ndarray) -> None:
         """Apply the increment ``delta`` (nonzero on fixed DOFs only) with the linearised response

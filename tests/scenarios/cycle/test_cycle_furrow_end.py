@@ -28,3 +28,13 @@ def test_tip_creased(reason, x, stretch, creased):
 
 def test_no_state_before_the_fold():
     assert not CycleRun._tip_creased(_end("surface_folding", 1e-4), None)
+
+
+def test_the_last_unfolded_state_of_a_stall_is_the_last_state():
+    """A fold found by a stall beyond the last state (tip control turning) ends the furrow at that state;
+    a fold found at an accepted state ends it at the state before."""
+    recs = [SimpleNamespace(step=i, tip_stretch=0.6) for i in range(4)]
+    stall = StopInfo("surface_folding", "", (0.0, 6.0), {"last_unfolded_step": 3})
+    assert CycleRun._last_unfolded(stall, recs) == 3
+    assert CycleRun._last_unfolded(_end("surface_folding", 1e-4), recs) == 2
+    assert CycleRun._last_unfolded(_end("surface_folding", 1e-4), recs[:1]) is None

@@ -219,10 +219,13 @@ class CycleRun:
         self._states_file.parent.mkdir(parents=True, exist_ok=True)
         io.write_npz_atomic(self._states_file, states=self.furrow_states, volumes=self.furrow_volumes)
         self.furrow_count = len(recs)
+        unfolded = self._last_unfolded(end, recs)
         if end.reason == "volume_minimum":
             k_b = int(np.argmin([r.volume_fraction for r in recs]))
-        elif end.reason == "loss_of_stability" or self._tip_creased(end, recs[-2] if len(recs) > 1 else None):
-            k_b = len(recs) - 2  # the last stable state, or the last before the tip folded
+        elif end.reason == "loss_of_stability":
+            k_b = len(recs) - 2  # the last stable state
+        elif unfolded is not None and self._tip_creased(end, recs[unfolded]):
+            k_b = unfolded  # the last state before the tip folded
         else:
             k_b = None
         if k_b is None:
@@ -246,6 +249,16 @@ class CycleRun:
                       state={"vec": vec} if i == len(recs) - 1 else None)
 
     @staticmethod
+    def _last_unfolded(end, recs) -> int | None:
+        """The index in ``recs`` of the last state before the fold that ended the furrow: the one before
+        the last (which folded), or the last itself where the fold was found by a stall beyond it (the
+        stop names it, ``last_unfolded_step``); None if there is none."""
+        step = end.details.get("last_unfolded_step") if end.details else None
+        if step is not None and recs and recs[-1].step == step:
+            return len(recs) - 1
+        return len(recs) - 2 if len(recs) > 1 else None
+
+    @staticmethod
     def _tip_creased(end, last) -> bool:
         """The furrow ended by its tip folding at the creasing compression (``tip_creased``)."""
         return (end.reason == "surface_folding" and end.where is not None and last is not None
@@ -255,6 +268,7 @@ class CycleRun:
         """2. A first crease seeded on a furrow state less compressed than the creasing threshold, its
         volume found by K = 0."""
         from crease.fold.creased import solved_on_a_mesh
+        from crease.fe.materials import MooneyRivlin, NeoHookean
         from crease.geometry.grading import mesh_variants
         from crease.scenarios.furrow.crease import SEED_LAYER, SEED_TIP, InclusionCrease
 
@@ -263,14 +277,20 @@ class CycleRun:
         furrow.state.vec.FV().NumPy()[:] = self.furrow_states[i_seed]
         furrow.v_target.Set(float(self.furrow_volumes[i_seed]))
 
+        # Mooney-Rivlin is seeded as the neo-Hookean solid, which it is in plane strain up to the discrete
+        # C2 (J - 1)^2, and carried to its own energy at K = 0 (as crease fold seeds every material,
+        # crease.scenarios.block.model.solve_crease): on the default cycle the neo-Hookean seed carried to
+        # it took 3 minutes, the seed of Mooney-Rivlin itself had not converged after 9
+        seed_material = NeoHookean(mu=cfg.gel.mu) if isinstance(cfg.gel, MooneyRivlin) else cfg.gel
+
         def seeded(grading):
             push = replace(grading, tip_size=max(SEED_TIP, grading.tip_size),  # coarser at T, finer in the layer
                            layer_size=min(SEED_LAYER, grading.layer_size))
-            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, push, material=cfg.gel,
+            crease = InclusionCrease(cfg.domain, cfg.seed_fold_length, push, material=seed_material,
                                      wall_tension=cfg.wall_tension_nd)
             crease.seed_from(furrow)
             crease.solve_equilibrium()
-            return crease.carried_to(grading=grading)
+            return crease.carried_to(grading=grading, material=cfg.gel)
 
         crease = solved_on_a_mesh(mesh_variants(cfg.crease_grading), seeded,
                                   f"the seed of X_C = {cfg.seed_fold_length:g} ell")

@@ -10,7 +10,8 @@ converged step the monitors look for the reasons a furrow run ends *before* Newt
 
 ``wall_instability``   an element at the inclusion wall has (nearly) inverted: the wall creases
 ``surface_folding``    the free surface folds at the mesh scale (local surface stretch collapses, or a
-                       surface point crosses the symmetry line x = 0, or the tip curvature turns negative)
+                       surface point crosses the symmetry line x = 0, or the tip curvature turns negative;
+                       or tip control stalls where it turns while d grows: the tip creases at the mesh scale)
 ``target_reached``     V/V0 reached ``final_volume``
 ``max_curvature``      kappa * ell reached ``max_curvature``
 ``loss_of_stability``  the lowest eigenvalue of the constrained Hessian turned negative (crease.fe.stability):
@@ -63,6 +64,17 @@ TIP_CONTROL_X = 1e-3
 #: A maximum of d is reported when the tip stretch falls this many times faster per unit d than at
 #: the start of the branch (at the turning points measured, 30 to several hundred times).
 TURNING_RATIO = 20.0
+#: Tip control turns where the stretch next to the tip stops falling while d still grows. Measured on
+#: the default cycle's Mooney-Rivlin furrow (the neo-Hookean one in plane strain up to the discrete
+#: C2 (J - 1)^2): its rate per unit d falls over d/ell = 1.20-1.21 from 0.36 through 0.31, 0.25, 0.19,
+#: 0.12 and 0.07 (secants of the accepted steps) to 0.035 of its initial rate (the linearised rate at
+#: the last state), at a tip stretch of 0.600, beyond the creasing threshold of a flat surface (0.6474):
+#: the compressed surface at the tip creases at the scale of its elements (the first element along it
+#: is compressed to 0.581 against 0.60-0.61 beyond; its mean det F 0.986). The bordered Jacobian is singular where the control turns
+#: (c . dx/dV = 0), so Newton stalls there at any step. A stall is taken for that turn when the
+#: control's linearised rate per unit d has fallen below this fraction of the tip stretch's rate at the
+#: start (``_slope0``): about 1 along a regular branch.
+TIP_TURN_FRACTION = 0.25
 #: Once a mode has gone unstable, the stability solve also looks near -TRACK_SHIFT kappa^2 (ell = 1).
 TRACK_SHIFT = 0.05
 #: Between the regular stability checks, one is made whenever kappa has grown by this factor since the
@@ -674,7 +686,7 @@ class FurrowBranch:
                             f"bifurcation; its mode is largest at X = ({where[0]:.4g}, "
                             f"{where[1]:.4g}) ell", where,
                             {"min_eigenvalue": prev.min_eigenvalue, "max_eigenvalue": self._eig_max})
-        turn = self._turning_in_d(prev)
+        turn = self._turning_in_d(prev) or self._tip_control_turns(prev)
         if turn is not None:
             return turn
         return StopInfo("solver_failure", f"{exc} (step size below {min_step:g})",
@@ -747,6 +759,32 @@ class FurrowBranch:
                         {"d_over_ell": prev.d, "volume_fraction": prev.volume_fraction,
                          "kappa_ell": prev.kappa, "tip_stretch": prev.tip_stretch,
                          "dlambda_dd": dlam / max(dd, 1e-300), "dlambda_dd_initial": self._slope0})
+
+    def _tip_control_turns(self, prev: StepRecord) -> StopInfo | None:
+        """The tip creases where tip control stalls: its control turns while d still grows.
+
+        The bordered Jacobian [[K, b], [c, 0]] (b = dR/dV, c the control's row) is singular where K is
+        or where the control's rate c . K^-1 b vanishes; ``stalled`` has looked at the lowest eigenvalue
+        of the constrained Hessian first. Both rates, of the control and of d per unit V, come from one
+        solve with the tangent at ``prev`` (``TIP_TURN_FRACTION``)."""
+        if (self.mode != "tip" or self._before is None or not self._slope0 or self._slope0 < 0
+                or not prev.d > self._before.d):
+            return None
+        dx = self.solver.response(self.border.load_gradient) * self.model.reference_volume  # per unit V/V0
+        rate = -float(self.border.constraint @ dx)  # d(1 - lambda_1)/d(V/V0)
+        rate_d = -float(self._tip_row @ dx)  # dd/d(V/V0), negative while d grows as V falls
+        per_d = rate / rate_d if rate_d < 0 else math.inf
+        if not abs(per_d) < TIP_TURN_FRACTION * self._slope0:
+            return None
+        return StopInfo("surface_folding", f"the surface folds at the tip: the stretch next to it stops "
+                        f"falling (by {per_d:.3g} per unit d, {self._slope0:.3g} at the start) while d grows, "
+                        f"at d/ell = {prev.d:.6g} (V/V0 = {prev.volume_fraction:.5g}, tip stretch "
+                        f"{prev.tip_stretch:.4f}); tip control cannot pass it",
+                        (0.0, self.model.domain.thickness),
+                        {"d_over_ell": prev.d, "volume_fraction": prev.volume_fraction,
+                         "tip_stretch": prev.tip_stretch, "dcontrol_dd": per_d,
+                         "dcontrol_dd_initial": self._slope0, "dd_dvolume": rate_d,
+                         "last_unfolded_step": prev.step})
 
     def _land_on_volume(self, rec: StepRecord, step: int) -> StepRecord | None:
         """Finish a deflection-controlled run exactly on ``final_volume`` (one volume-controlled solve)."""

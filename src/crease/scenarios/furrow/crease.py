@@ -175,15 +175,16 @@ class InclusionCrease(CreasedBody):
             return self.solve_equilibrium(first_step=first_step, approach=0.5 * approach, max_step=max_step)
 
     def carried_to(self, fold_reference_length: float | None = None, grading: FoldGrading | None = None,
-                   *, volume_guess: float | None = None) -> "InclusionCrease":
-        """A crease on a new mesh (another X_C, or finer at C and T) and solved again for K = 0 (V the
-        unknown). The state is carried over by interpolation, and for another X_C by the similarity map
-        of the crease near T (:meth:`similarity_field`)."""
+                   *, volume_guess: float | None = None, material: Material | None = None) -> "InclusionCrease":
+        """A crease on a new mesh (another X_C, or finer at C and T), or of another ``material``, and
+        solved again for K = 0 (V the unknown). The state is carried over by interpolation, and for
+        another X_C by the similarity map of the crease near T (:meth:`similarity_field`)."""
         xc = fold_reference_length or self._xc
         field = None if xc == self._xc else self.similarity_field(xc / self._xc)
+        material = material or self.material
 
         def build(variant):
-            new = InclusionCrease(self.domain, xc, variant, material=self.material,
+            new = InclusionCrease(self.domain, xc, variant, material=material,
                                   surface_tension=self.surface_tension, wall_tension=self.wall_tension,
                                   options=self.options, layer_extent=self.layer_extent)
             interpolate(self.body, new.body, field=field, midpoints=self.domain.wall_midpoints)
