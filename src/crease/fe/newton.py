@@ -471,26 +471,24 @@ class Newton:
         (the tangent assembled here). A border's constraint c gives its control's rate c . dx/dlambda:
         zero where that control turns along the branch (its bordered Jacobian is singular there)."""
         self._assemble()
-        z, lin = self._solve_checked(self.factorise(), load_gradient)
+        return -np.where(self.free, self._linear_solve(load_gradient, "response"), 0.0)
+
+    def _linear_solve(self, rhs: np.ndarray, what: str) -> np.ndarray:
+        """K_ff^-1 rhs with the assembled tangent, on the fallback solver if the first is inaccurate."""
+        x, lin = self._solve_checked(self.factorise(), rhs)
         if lin > LINEAR_RTOL:
-            self._switch_solver(f"response: linear residual {lin:.1e}")
-            z, lin = self._solve_checked(self.factorise(), load_gradient)
+            self._switch_solver(f"{what}: linear residual {lin:.1e}")
+            x, lin = self._solve_checked(self.factorise(), rhs)
         if not lin <= LINEAR_RTOL:
-            raise ConvergenceError(f"response: the linear solve failed (relative residual {lin:.1e})")
-        return -np.where(self.free, z, 0.0)
+            raise ConvergenceError(f"{what}: the linear solve failed (relative residual {lin:.1e})")
+        return x
 
     # --- fixed DOFs that move ------------------------------------------------------------------
     def predict(self, delta: np.ndarray) -> None:
         """Apply the increment ``delta`` (nonzero on fixed DOFs only) with the linearised response
         of the free DOFs, du_f = -K_ff^-1 (R_f + K_fd delta_d)."""
         self._assemble()
-        rhs = self.residual() + self._apply(self.form.mat, delta)
-        du, lin = self._solve_checked(self.factorise(), rhs)
-        if lin > LINEAR_RTOL:
-            self._switch_solver(f"predictor: linear residual {lin:.1e}")
-            du, lin = self._solve_checked(self.factorise(), rhs)
-        if not lin <= LINEAR_RTOL:
-            raise ConvergenceError(f"predictor: the linear solve failed (relative residual {lin:.1e})")
+        du = self._linear_solve(self.residual() + self._apply(self.form.mat, delta), "predictor")
         self.vec[:] += delta - np.where(self.free, du, 0.0)
 
     def solve_fixed_to(self, target: np.ndarray, fixed: np.ndarray, *, step: int | None = None,
