@@ -17,16 +17,21 @@ from crease.scenarios.furrow.branch import FurrowBranch
 from crease.scenarios.furrow.model import InclusionModel
 
 
-@pytest.mark.slow
-def test_a_minimum_of_the_tip_stretch_is_passed_in_the_volume():
-    cfg = CycleConfig(radius=0.96, center_height=1.44, half_width=15, tip_size=1e-3, surface_size=0.01)
+def _tip_controlled_furrow(cfg: CycleConfig):
+    """The map point ``cfg``'s furrow under tip control, deflated towards V/V0 = 0.1: (branch, records, stop)."""
     dom = cfg.domain
     mesh = inclusion_mesh(dom, tip_size=cfg.tip_size, surface_size=cfg.surface_size, refine_width=cfg.refine_width)
     model = InclusionModel(mesh=mesh, domain=dom, geometry="plane", wall_tension=cfg.wall_tension_nd)
     branch = FurrowBranch(model, final_volume=0.1, max_curvature=1e4, initial_step=0.02, max_step=cfg.max_step,
                           min_step=1e-6, max_steps=200, control="tip", stop_at_volume_minimum=True)
     recs = [branch.observe(0, 1.0, 0)]
-    end = branch.run(prev=recs[0], on_step=recs.append)
+    return branch, recs, branch.run(prev=recs[0], on_step=recs.append)
+
+
+@pytest.mark.slow
+def test_a_minimum_of_the_tip_stretch_is_passed_in_the_volume():
+    branch, recs, end = _tip_controlled_furrow(
+        CycleConfig(radius=0.96, center_height=1.44, half_width=15, tip_size=1e-3, surface_size=0.01))
     # the run ends where the wall collapses (an element at the wall nearly inverted), not in the solver
     assert end.reason == "wall_instability", end.message
     assert len(branch.control_turns) == 1
@@ -57,14 +62,7 @@ def test_a_stall_of_tip_control_where_the_wall_collapses_is_passed_in_the_volume
     from crease.scenarios.block.config import VANISHING_STRETCH
     from crease.scenarios.furrow.branch import MIN_DET_F, WALL_CREASE_STRETCH
 
-    cfg = CycleConfig(radius=2.4, center_height=3.6, half_width=15)
-    dom = cfg.domain
-    mesh = inclusion_mesh(dom, tip_size=cfg.tip_size, surface_size=cfg.surface_size, refine_width=cfg.refine_width)
-    model = InclusionModel(mesh=mesh, domain=dom, geometry="plane", wall_tension=cfg.wall_tension_nd)
-    branch = FurrowBranch(model, final_volume=0.1, max_curvature=1e4, initial_step=0.02, max_step=cfg.max_step,
-                          min_step=1e-6, max_steps=200, control="tip", stop_at_volume_minimum=True)
-    recs = [branch.observe(0, 1.0, 0)]
-    end = branch.run(prev=recs[0], on_step=recs.append)
+    branch, recs, end = _tip_controlled_furrow(CycleConfig(radius=2.4, center_height=3.6, half_width=15))
     assert end.reason == "wall_instability", end.message
     assert [t["cause"] for t in branch.control_turns] == ["tip_control_stalls"]
     turn = branch.control_turns[0]
