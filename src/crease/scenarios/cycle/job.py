@@ -215,7 +215,7 @@ class CycleRun:
 
         end = branch.run(prev=recs[0], on_step=furrow_step)
         self.transition["furrow_last"] = furrow_last(recs[-1], end)
-        if branch.control_turns:  # the tip stretch passed a minimum: the furrow went on in V
+        if branch.control_turns:  # tip control stalled before a minimum of V: the furrow went on in V
             self.transition["furrow_control_turns"] = branch.control_turns
         self.furrow_states = np.array(states)
         self.furrow_volumes = np.array([r.volume for r in recs])
