@@ -75,3 +75,14 @@ def test_not_determined_with_its_reason(reason, where, says):
 def test_the_tip_stretch_above_the_creasing_stretch_is_no_tip_fold():
     end = stable_furrow_end(branch(np.array([1.0, 0.9, 0.8, 0.7, 0.6])), "surface_folding", stop_where_x=0.0)
     assert end["criterion"] is None and "0.700" in end["reason"]
+
+
+def test_a_tip_fold_found_by_a_stall_beyond_the_last_step_ends_at_the_last_step():
+    # tip control stalled past the last saved step (the stop's last_unfolded_step): that step is unfolded
+    lam = np.array([1.0, 0.9, 0.8, 0.7, 0.63])
+    end = stable_furrow_end(branch(lam), "surface_folding", stop_where_x=0.0, last_unfolded_step=4)
+    assert end["criterion"] == "tip_fold" and end["step"] == 4 and end["tip_stretch"] == pytest.approx(0.63)
+    assert math.isnan(end["kappa_ell_after"])
+    # the same stop naming an earlier step: the step before the last, whose stretch 0.7 is no tip fold
+    end = stable_furrow_end(branch(lam), "surface_folding", stop_where_x=0.0, last_unfolded_step=3)
+    assert end["criterion"] is None and "0.700" in end["reason"]

@@ -622,7 +622,8 @@ def _not_ended(reason: str) -> dict[str, Any]:
 
 
 def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
-                      stop_where_x: float | None = None) -> dict[str, Any]:
+                      stop_where_x: float | None = None,
+                      last_unfolded_step: int | None = None) -> dict[str, Any]:
     """Where the stable furrow of a deflation ends (d_b, V_b), read from its saved branch.
 
     The criterion of ``crease cycle`` (``CycleRun._furrow``), whichever comes first along the branch:
@@ -635,7 +636,9 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
       last, the last stable one;
     - ``tip_fold``: the run stopped by ``surface_folding`` where ``crease cycle`` calls it the tip
       creasing (``crease.scenarios.cycle.config.tip_creased``: ``stop_where_x``, ell, is
-      ``summary.json``'s ``stop_where_ell``, the tip stretch that of the step before the last): that step.
+      ``summary.json``'s ``stop_where_ell``, the tip stretch that of the step before the last): that step,
+      or the last step itself where the fold was found by tip control stalling beyond it
+      (``last_unfolded_step``, from ``summary.json``'s ``stop_details``, names it).
 
     Returns ``criterion``, ``step``, ``d_over_ell``, ``volume_fraction``, ``kappa_ell``,
     ``tip_stretch`` of that step, and ``kappa_ell_before``/``kappa_ell_after`` of the steps either side
@@ -679,10 +682,13 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
         if stop_where_x is None or not math.isfinite(stop_where_x):
             return _not_ended("surface_folding at an unknown place (give stop_where_x): the tip fold is "
                               "not told from a fold elsewhere")
-        if tip_creased(stop_where_x, lam[ok[-2]]):
-            return at(ok.size - 2, "tip_fold")
+        steps = ds["step"].values
+        j = ok.size - 1 if last_unfolded_step is not None and steps[ok[-1]] == last_unfolded_step \
+            else ok.size - 2
+        if tip_creased(stop_where_x, lam[ok[j]]):
+            return at(j, "tip_fold")
         return _not_ended(f"the surface folds at X = {stop_where_x:.3g} ell with the tip stretch "
-                          f"{lam[ok[-2]]:.3f} before it: not the tip creasing (a fold within {TIP_FOLD:g} ell "
+                          f"{lam[ok[j]]:.3f} before it: not the tip creasing (a fold within {TIP_FOLD:g} ell "
                           f"of the axis below the creasing stretch {VANISHING_STRETCH})")
     return _not_ended(f"no minimum of V before the run ended ({stop_reason or 'stop reason not given'})")
 

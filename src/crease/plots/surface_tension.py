@@ -45,7 +45,8 @@ def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
         summary = json.loads((point / "summary.json").read_text())
         branch = read_dataset(point / "branch.nc")
         where = summary.get("stop_where_ell")
-        end = stable_furrow_end(branch, summary["stop_reason"], where[0] if where else None)
+        end = stable_furrow_end(branch, summary["stop_reason"], where[0] if where else None,
+                                (summary.get("stop_details") or {}).get("last_unfolded_step"))
         row.update(end, gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
                    stop_reason=summary["stop_reason"], steps=int(summary["steps"]),
                    dofs=int(summary["mesh"]["dofs"]), tip_size=float(summary["mesh"]["tip_size_ell"]),
