@@ -9,7 +9,8 @@ into crease's. Without the script, or when the install fails, the benchmark is s
 
 At each of the three sizes (S, M, L: ``fig2-plane --final-volume 0.8`` against ``--h-max 0.72, 0.21,
 0.1``) both run in fresh processes, interleaved (crease, peer, crease, peer, ...), ``CREASE_PEER_REPEATS``
-times (default 3; 1 for L), on the machine as it is; then once more each with one other busy process on
+times (default 3; 1 for L), on the machine as it is (crease as the command a user types, ``crease furrow
+... --out DIR``); then once more each with one other busy process on
 it (``yes > /dev/null``, started and stopped here). Reported: the medians of the process wall times (a
 user's command: Python start and imports included) and of the in-run walls, their ratio, the peak
 resident memory, the DOFs, the final d/ell and kappa*ell of both and their relative difference, and the
@@ -27,7 +28,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _child import measure, median, one_busy_process, run_process  # noqa: E402
+from _child import median, one_busy_process, run_process  # noqa: E402
 
 PEER_ARGS = {"S": ["--h-max", "0.72"], "M": ["--h-max", "0.21"], "L": ["--h-max", "0.1"]}
 # the baseline stops at the first step whose area fraction is below this (0.8 after round-off)
@@ -70,8 +71,31 @@ def run_peer(py: str, script: str, size: str) -> dict:
             "final_d_over_ell": steps["d_over_ell"][-1], "final_kappa_ell": steps["kappa_ell"][-1]}
 
 
+def crease_command(size: str, out: Path) -> list[str]:
+    """The ``crease furrow`` command of bench_furrow's case ``furrow_<size>``, as a user types it."""
+    from bench_furrow import CASES
+
+    kw = dict(CASES[f"furrow_{size}"])
+    cmd = [str(Path(sys.executable).with_name("crease")), "furrow", "--preset", kw.pop("preset")]
+    for name, value in kw.items():
+        cmd += [f"--{name.replace('_', '-')}", str(value)]
+    return [*cmd, "--no-progress", "--out", str(out)]
+
+
 def run_crease(size: str) -> dict:
-    return measure("bench_furrow", f"furrow_{size}", ["--no-reference"])
+    """The user's command in a fresh process (its start, imports and exit included); the in-run
+    numbers from the run's summary.json."""
+    with tempfile.TemporaryDirectory(prefix="crease-peer-") as tmp:
+        out = Path(tmp) / "run"
+        proc = run_process(crease_command(size, out), timeout=3600)
+        if proc["returncode"] != 0 or not (out / "summary.json").exists():
+            return {"error": f"exit {proc['returncode']}", "stderr": proc["stderr"][-2000:]}
+        s = json.loads((out / "summary.json").read_text())
+    t = s["timing"]
+    return {"process_wall_s": proc["process_wall_s"], "wall_s": t["wall_s"], "peak_rss_mb": proc["peak_rss_mb"],
+            "load_1min": proc["load_1min"], "dofs": s["mesh"]["dofs"], "steps": s["steps"],
+            "newton_iterations": t["newton_iterations"], "final_d_over_ell": s["final"]["d_over_ell"],
+            "final_kappa_ell": s["final"]["kappa_ell"]}
 
 
 def _summary(crease: list[dict], peer: list[dict]) -> dict:

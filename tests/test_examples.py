@@ -31,7 +31,8 @@ def test_example_runs(script, expect, tmp_path):
                                                     ("parameter_map.toml", "cycle", 9),
                                                     ("furrow_map_axisym.toml", "furrow", 9),
                                                     ("adhesion_map.toml", "fold", 12),
-                                                    ("surface_tension_map.toml", "furrow", 14)])
+                                                    ("surface_tension_map.toml", "furrow", 14),
+                                                    ("wall_tension_threshold.toml", "furrow", 12)])
 def test_study_files_are_valid_at_every_point(name, scenario, points):
     """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
     from crease.study.config import Study
@@ -53,3 +54,16 @@ def test_study_files_are_valid_at_every_point(name, scenario, points):
             assert c.control == "tip" and c.surface_layer == 0 and c.order == 2
         default = [c for c in cfgs if (c.tip_size, c.surface_size) == (cycle.tip_size, cycle.surface_size)]
         assert sorted(c.surface_tension_nd for c in default) == pytest.approx([0, 0.002, 0.004, 0.008, 0.012, 0.016, 0.02])
+    if name == "wall_tension_threshold.toml":  # the parameter map's cycle furrows, only Gamma differs
+        from crease.scenarios.cycle.config import CycleConfig
+        from crease.scenarios.cycle.job import DRAINED
+
+        cycle = CycleConfig()
+        for c in cfgs:  # the map's inclusion (a disc centred 1.5 R up, ell 2.4 mm, 1 kPa) on the cycle's furrow
+            assert (c.geometry, c.gap, c.modulus, c.half_width, c.center_height) == (
+                "plane", 2.4, 1000.0, 15.0, pytest.approx(1.5 * c.radius))
+            assert all(getattr(c, k) == getattr(cycle, k) for k in (
+                "material", "tip_size", "surface_size", "refine_width", "max_step", "surface_tension"))
+            assert c.control == "tip" and c.final_volume == DRAINED and c.max_curvature == 1e4
+        assert sorted({c.wall_tension for c in cfgs}) == [1.0, 2.0, 4.0]
+        assert sorted({round(c.radius / c.gap, 6) for c in cfgs}) == [0.6, 0.8, 1.0, 1.25]

@@ -1,5 +1,5 @@
 """``python -m crease``: the same as the ``crease`` command."""
 
-from crease.cli import app
+from crease.cli import main
 
-app()
+main()

@@ -7,6 +7,9 @@ Simulation commands take their options from the scenario's config dataclass (``c
 from __future__ import annotations
 
 import importlib
+import logging
+import os
+import sys
 import tomllib
 from pathlib import Path
 from typing import Optional
@@ -163,5 +166,18 @@ for _module in _COMMANDS:
         app.registered_commands.append(_cmd)
 
 
-def main() -> None:  # pragma: no cover
-    app()
+def main() -> None:
+    """The ``crease`` command: ``app``, left by ``os._exit`` once a command has succeeded.
+
+    Every result is written, closed and renamed into place before a command returns; what the normal
+    interpreter exit adds is the teardown of NGSolve's meshes, spaces, matrices and threads (0.5 s of a
+    7 s furrow run at 20k DOFs), which no result needs. A failing command exits normally."""
+    try:
+        app()
+    except SystemExit as exc:
+        if exc.code not in (0, None):
+            raise
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
