@@ -38,7 +38,7 @@ docs: $(DOCSTAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --site-dir site
 
 # the figures in docs/figures/ and the report in docs/reports/, remade from the runs the pages show
-# (about 18 minutes on 2 cores, and the surface-tension study's 13 minutes on one worker)
+# (about 18 minutes on 2 cores, the surface-tension study's 13 minutes on one worker, the wall-tension study's 5)
 DOCRUNS := runs/docs
 docs-figures: $(STAMP)
 	MPLBACKEND=agg $(BIN)/crease theory exponents --stretch 0.8 --out $(DOCRUNS)/exponents
@@ -64,6 +64,10 @@ docs-figures: $(STAMP)
 		--no-progress
 	MPLBACKEND=agg $(BIN)/python examples/surface_tension_map.py $(DOCRUNS)/surface-tension-map \
 		docs/figures/surface-tension.png
+	MPLBACKEND=agg $(BIN)/crease study examples/wall_tension_threshold.toml --out $(DOCRUNS)/wall-tension-threshold \
+		--no-progress
+	MPLBACKEND=agg $(BIN)/python examples/wall_tension_threshold.py $(DOCRUNS)/wall-tension-threshold \
+		docs/figures/wall-tension-threshold.png
 	MPLBACKEND=agg $(BIN)/crease study examples/adhesion_map.toml --out $(DOCRUNS)/adhesion-map --no-progress
 	MPLBACKEND=agg $(BIN)/python -c "from crease.plots.adhesion import adhesion_figure; \
 		adhesion_figure('$(DOCRUNS)/adhesion-map', 'docs/figures/adhesion.png')"

@@ -19,6 +19,7 @@ import numpy as np
 from crease.analysis.furrow import stable_furrow_end
 from crease.io import read_dataset
 from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
+from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 3.4)
 #: one line style per mesh, in the order of the rows
@@ -33,9 +34,7 @@ def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
     if ds.attrs.get("scenario") != "furrow" or "surface_tension" not in ds.dims:
         raise ValueError(f"{study_dir}: not a furrow study along surface_tension")
     rows = []
-    for index in np.ndindex(*(ds.sizes[d] for d in ds["status"].dims)):
-        p = ds.isel(dict(zip(ds["status"].dims, index)))
-        point = study_dir / "points" / str(p["point_name"].values)
+    for p, point in saved_points(study_dir):
         status = str(p["status"].values)
         row: dict[str, Any] = {"surface_tension": float(p["surface_tension"].values), "status": status,
                                "point": point.name}

@@ -147,3 +147,18 @@ def study_dataset(study: Study, states: list, summaries: dict[str, dict]) -> xr.
         ds.attrs[f"fixed_{name}"] = value if isinstance(value, (int, float, str)) and not isinstance(
             value, bool) else _value_text(value)
     return ds
+
+
+def saved_points(study_dir) -> list[tuple[xr.Dataset, Any]]:
+    """Each point of a saved study: its slice of ``study.nc`` (``status``, ``failure``, the parameters)
+    and its run directory, ``points/<point_name>``."""
+    from pathlib import Path
+
+    study_dir = Path(study_dir)
+    ds = io.read_dataset(study_dir / "study.nc")
+    dims = ds["status"].dims
+    out = []
+    for index in np.ndindex(*(ds.sizes[d] for d in dims)):
+        p = ds.isel(dict(zip(dims, index)))
+        out.append((p, study_dir / "points" / str(p["point_name"].values)))
+    return out
