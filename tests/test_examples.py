@@ -67,3 +67,51 @@ def test_study_files_are_valid_at_every_point(name, scenario, points):
             assert c.control == "tip" and c.final_volume == DRAINED and c.max_curvature == 1e4
         assert sorted({c.wall_tension for c in cfgs}) == [1.0, 2.0, 4.0]
         assert sorted({round(c.radius / c.gap, 6) for c in cfgs}) == [0.6, 0.8, 1.0, 1.25]
+
+
+COARSE_THRESHOLD_STUDY = """scenario = "furrow"
+preset = "fig2-plane"
+[parameters]
+gap = 2.4
+modulus = 1000.0
+half-width = 15.0
+tip-size = 0.01
+surface-size = 0.05
+control = "tip"
+final-volume = 0.1
+max-curvature = 1e4
+wall-tension = [2.0]
+[[points]]
+radius = 1.44
+center-height = 2.16
+[[points]]
+radius = 3.0
+center-height = 4.5
+"""
+
+
+@pytest.mark.slow
+def test_the_wall_tension_example_reads_a_saved_study(tmp_path):
+    """examples/wall_tension_threshold.py on a 2-point study of coarse furrows: one row per point, each
+    with its point's own stop reason and final state."""
+    import json
+
+    env = dict(os.environ, MPLBACKEND="agg")
+    (tmp_path / "study.toml").write_text(COARSE_THRESHOLD_STUDY)
+    crease = [sys.executable, "-m", "crease"]
+    run = subprocess.run([*crease, "study", "study.toml", "--out", "study", "--workers", "1", "--no-progress"],
+                         capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    proc = subprocess.run([sys.executable, str(EXAMPLES / "wall_tension_threshold.py"), "study", "fig.png"],
+                          capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    rows = [line.split("|")[1:-1] for line in proc.stdout.splitlines() if line.startswith("| 2 |")]
+    assert [float(r[2]) for r in rows] == [0.6, 1.25]  # R/ell, ordered
+    for row, radius in zip(rows, ("1.44", "3.0")):
+        point = next((tmp_path / "study" / "points").glob(f"*radius={radius},*"))
+        summary = json.loads((point / "summary.json").read_text())
+        assert row[9].strip() == f"`{summary['stop_reason']}`" and int(row[10]) == summary["steps"]
+        if row[3].strip() != "crease":  # a crease is read at d_b, anything else at the run's end
+            assert float(row[4]) == pytest.approx(summary["final"]["volume_fraction"], abs=5e-5)
+            assert float(row[5]) == pytest.approx(summary["final"]["d_over_ell"], abs=5e-4)
+    assert (tmp_path / "fig.png").stat().st_size > 0
