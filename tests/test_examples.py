@@ -32,7 +32,8 @@ def test_example_runs(script, expect, tmp_path):
                                                     ("furrow_map_axisym.toml", "furrow", 9),
                                                     ("adhesion_map.toml", "fold", 12),
                                                     ("surface_tension_map.toml", "furrow", 14),
-                                                    ("wall_tension_threshold.toml", "furrow", 12)])
+                                                    ("wall_tension_threshold.toml", "furrow", 12),
+                                                    ("furrow_map_pdms.toml", "furrow", 9)])
 def test_study_files_are_valid_at_every_point(name, scenario, points):
     """The study files; tests/study run study_furrow.toml itself (a LocalCluster, a killed study, ...)."""
     from crease.study.config import Study
@@ -67,6 +68,17 @@ def test_study_files_are_valid_at_every_point(name, scenario, points):
             assert c.control == "tip" and c.final_volume == DRAINED and c.max_curvature == 1e4
         assert sorted({c.wall_tension for c in cfgs}) == [1.0, 2.0, 4.0]
         assert sorted({round(c.radius / c.gap, 6) for c in cfgs}) == [0.6, 0.8, 1.0, 1.25]
+    if name == "furrow_map_pdms.toml":  # the parameter map's cycle furrows with gamma/(mu ell) = 0.008
+        from crease.scenarios.cycle.config import CycleConfig
+
+        cycle_map = Study.read(EXAMPLES / "parameter_map.toml")
+        cycles = sorted(map(cycle_map.point_config, cycle_map.points()), key=lambda c: c.radius)
+        for c, cycle in zip(sorted(cfgs, key=lambda c: c.radius), cycles, strict=True):
+            assert all(getattr(c, k) == getattr(cycle, k) for k in (
+                "geometry", "radius", "gap", "modulus", "wall_tension", "half_width", "center_height", "material",
+                "tip_size", "surface_size", "refine_width", "max_step"))
+            assert c.control == "tip" and c.surface_tension_nd == pytest.approx(0.008)
+        assert CycleConfig().surface_tension == 0.0
 
 
 COARSE_THRESHOLD_STUDY = """scenario = "furrow"
@@ -91,9 +103,9 @@ center-height = 4.5
 
 
 @pytest.mark.slow
-def test_the_wall_tension_example_reads_a_saved_study(tmp_path):
-    """examples/wall_tension_threshold.py on a 2-point study of coarse furrows: one row per point, each
-    with its point's own stop reason and final state."""
+def test_the_study_examples_read_a_saved_study(tmp_path):
+    """examples/wall_tension_threshold.py and furrow_map_pdms.py on a 2-point study of coarse furrows over
+    R: one row per point, each with its point's own stop reason and final state."""
     import json
 
     env = dict(os.environ, MPLBACKEND="agg")
@@ -115,3 +127,11 @@ def test_the_wall_tension_example_reads_a_saved_study(tmp_path):
             assert float(row[4]) == pytest.approx(summary["final"]["volume_fraction"], abs=5e-5)
             assert float(row[5]) == pytest.approx(summary["final"]["d_over_ell"], abs=5e-4)
     assert (tmp_path / "fig.png").stat().st_size > 0
+    proc = subprocess.run([sys.executable, str(EXAMPLES / "furrow_map_pdms.py"), "study", "map.png"],
+                          capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    rows = [line.split("|")[1:-1] for line in proc.stdout.splitlines() if line.startswith(("| 0.6 |", "| 1.25 |"))]
+    assert [r[9].strip() for r in rows] == [f"`{json.loads((p / 'summary.json').read_text())['stop_reason']}`"
+                                            for p in sorted((tmp_path / "study" / "points").iterdir(),
+                                                            key=lambda p: "radius=3.0" in p.name)]
+    assert (tmp_path / "map.png").stat().st_size > 0

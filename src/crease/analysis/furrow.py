@@ -693,6 +693,22 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
     return _not_ended(f"no minimum of V before the run ended ({stop_reason or 'stop reason not given'})")
 
 
+def saved_furrow_end(run_dir) -> dict[str, Any]:
+    """:func:`stable_furrow_end` of a saved furrow run (its ``branch.nc``, and the stop reason, place and
+    ``last_unfolded_step`` from its ``summary.json``)."""
+    import json
+    from pathlib import Path
+
+    from crease.io import read_dataset
+
+    run_dir = Path(run_dir)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    where = summary.get("stop_where_ell")
+    return stable_furrow_end(read_dataset(run_dir / "branch.nc"), summary["stop_reason"],
+                             where[0] if where else None,
+                             (summary.get("stop_details") or {}).get("last_unfolded_step"))
+
+
 def _parabola_vertex(lam: np.ndarray, v: np.ndarray, d: np.ndarray) -> dict[str, float]:
     """V/V0 and d/ell at the vertex of the parabola V(lambda) through three steps around a minimum of V
     (d(lambda) quadratic through the same steps); NaN where the three do not bracket a minimum."""

@@ -2,7 +2,7 @@
 
 - :func:`furrow_end_rows`: one row per point of the study directory (``study.nc``, and each point's
   ``branch.nc`` and ``summary.json``): gamma/(mu ell), d_b/ell, V_b/V0, kappa ell and the tip stretch at
-  d_b (``crease.analysis.furrow.stable_furrow_end``), the stop reason, steps, DOFs, wall time;
+  d_b (``crease.analysis.furrow.saved_furrow_end``), the stop reason, steps, DOFs, wall time;
 - :func:`furrow_end_table`: those rows as a Markdown table;
 - :func:`surface_tension_figure`: (a) d_b/ell, (b) kappa ell at d_b, against gamma/(mu ell).
 """
@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from crease.analysis.furrow import stable_furrow_end
+from crease.analysis.furrow import saved_furrow_end
 from crease.io import read_dataset
 from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
 from crease.study.dataset import saved_points
@@ -42,11 +42,7 @@ def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
             rows.append(row | stable_furrow_end_not_run(status, str(p["failure"].values)))
             continue
         summary = json.loads((point / "summary.json").read_text())
-        branch = read_dataset(point / "branch.nc")
-        where = summary.get("stop_where_ell")
-        end = stable_furrow_end(branch, summary["stop_reason"], where[0] if where else None,
-                                (summary.get("stop_details") or {}).get("last_unfolded_step"))
-        row.update(end, gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
+        row.update(saved_furrow_end(point), gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
                    stop_reason=summary["stop_reason"], steps=int(summary["steps"]),
                    dofs=int(summary["mesh"]["dofs"]), tip_size=float(summary["mesh"]["tip_size_ell"]),
                    surface_size=float(summary["mesh"]["surface_size_ell"]),

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from crease.analysis.furrow import converged_steps, stable_furrow_end
+from crease.analysis.furrow import converged_steps, saved_furrow_end
 from crease.io import read_dataset
 from crease.plots.style import legend_below, new_figure, panel_title, save
 from crease.study.dataset import saved_points
@@ -58,9 +58,7 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
         cfg = tomllib.loads((point / "config.toml").read_text())
         summary = json.loads((point / "summary.json").read_text())
         ds = read_dataset(point / "branch.nc")
-        where = summary.get("stop_where_ell")
-        end = stable_furrow_end(ds, summary["stop_reason"], where[0] if where else None,
-                                (summary.get("stop_details") or {}).get("last_unfolded_step"))
+        end = saved_furrow_end(point)
         ok = converged_steps(ds)
         v, lam = ds["volume_fraction"].values[ok], ds["tip_stretch"].values[ok]
         outcome = furrow_outcome(summary["stop_reason"], end, float(v[-1]), cfg["final_volume"])
