@@ -38,7 +38,7 @@ docs: $(DOCSTAMP)
 	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict --site-dir site
 
 # the figures in docs/figures/ and the report in docs/reports/, remade from the runs the pages show
-# (about 18 minutes on 2 cores, the surface-tension study's 13 minutes on one worker, the wall-tension study's 5)
+# (about 18 minutes on 2 cores, the surface-tension study's 13 minutes on one worker, the wall-tension and PDMS furrow studies' 5 each)
 DOCRUNS := runs/docs
 docs-figures: $(STAMP)
 	MPLBACKEND=agg $(BIN)/crease theory exponents --stretch 0.8 --out $(DOCRUNS)/exponents
@@ -68,6 +68,9 @@ docs-figures: $(STAMP)
 		--no-progress
 	MPLBACKEND=agg $(BIN)/python examples/wall_tension_threshold.py $(DOCRUNS)/wall-tension-threshold \
 		docs/figures/wall-tension-threshold.png
+	MPLBACKEND=agg $(BIN)/crease study examples/furrow_map_pdms.toml --out $(DOCRUNS)/furrow-map-pdms --no-progress
+	MPLBACKEND=agg $(BIN)/python examples/furrow_map_pdms.py $(DOCRUNS)/furrow-map-pdms \
+		docs/figures/furrow-map-pdms.png
 	MPLBACKEND=agg $(BIN)/crease study examples/adhesion_map.toml --out $(DOCRUNS)/adhesion-map --no-progress
 	MPLBACKEND=agg $(BIN)/python -c "from crease.plots.adhesion import adhesion_figure; \
 		adhesion_figure('$(DOCRUNS)/adhesion-map', 'docs/figures/adhesion.png')"
