@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from crease.analysis.furrow import saved_furrow_end
-from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
+from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save, table_cell
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 3.6)
@@ -54,9 +54,6 @@ def furrow_map_rows(study_dir: Path | str) -> list[dict[str, Any]]:
     return sorted(rows, key=lambda r: r.get("radius_over_ell", math.inf))
 
 
-def _num(value: Any, fmt: str) -> str:
-    return "" if value is None or not math.isfinite(value) else format(value, fmt)
-
 
 def furrow_map_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: R/ell, the end of the stable furrow, d_b/ell, V_b/V0, kappa ell and the tip stretch at d_b,
@@ -71,9 +68,10 @@ def furrow_map_table(rows: list[dict[str, Any]]) -> str:
             continue
         crit = r["criterion"] or f"not determined: {r['reason']}"
         n = f"{r['exponent']:.2f} ({r['kappa_decades']:.2f})" if math.isfinite(r["exponent"]) else ""
-        lines.append(f"| {r['radius_over_ell']:g} | {crit} | {_num(r['d_over_ell'], '.4f')} "
-                     f"| {_num(r['volume_fraction'], '.4f')} | {_num(r['kappa_ell'], '.3g')} "
-                     f"| {_num(r['tip_stretch'], '.3f')} | {_num(r['k_n2'], '.3g')} | {_num(r['d_c_n2'], '.3f')} "
+        lines.append(f"| {r['radius_over_ell']:g} | {crit} | {table_cell(r['d_over_ell'], '.4f')} "
+                     f"| {table_cell(r['volume_fraction'], '.4f')} | {table_cell(r['kappa_ell'], '.3g')} "
+                     f"| {table_cell(r['tip_stretch'], '.3f')} | {table_cell(r['k_n2'], '.3g')} "
+                     f"| {table_cell(r['d_c_n2'], '.3f')} "
                      f"| {n} | `{r['stop_reason']}` | {r['steps']} | {r['dofs']} | {r['wall_s']:.0f} |")
     return "\n".join(lines)
 

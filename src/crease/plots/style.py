@@ -71,6 +71,13 @@ def legend_below(fig: Figure, *, ncols: int = 2, fontsize: float = 7) -> None:
                    fontsize=fontsize, frameon=False)
 
 
+def table_cell(value, fmt: str, missing: str = "") -> str:
+    """``value`` formatted with ``fmt`` for a Markdown table; ``missing`` where it is None or not finite."""
+    import math
+
+    return missing if value is None or not math.isfinite(value) else format(value, fmt)
+
+
 def free_corner(ax, x, y, size: tuple[float, float] = (0.42, 0.42), margin: float = 0.03) -> list[float]:
     """Bounds ``[x0, y0, w, h]`` (axes fraction) of an inset in the corner of ``ax`` that holds the
     fewest of the points ``(x, y)`` (data coordinates; the axes limits and scales set first)."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from crease.analysis.furrow import saved_furrow_end
 from crease.io import read_dataset
-from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save
+from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save, table_cell
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 3.4)
@@ -58,8 +58,10 @@ def stable_furrow_end_not_run(status: str, failure: str) -> dict[str, Any]:
             "kappa_ell": math.nan, "tip_stretch": math.nan, "gamma_over_mu_ell": math.nan}
 
 
+
+
 def _num(value: Any, fmt: str) -> str:
-    return "not determined" if value is None or not math.isfinite(value) else format(value, fmt)
+    return table_cell(value, fmt, "not determined")
 
 
 def _kappa(r: dict[str, Any]) -> str:

@@ -22,7 +22,7 @@ import numpy as np
 
 from crease.analysis.furrow import converged_steps, saved_furrow_end
 from crease.io import read_dataset
-from crease.plots.style import legend_below, new_figure, panel_title, save
+from crease.plots.style import legend_below, new_figure, panel_title, save, table_cell
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 6.6)
@@ -66,19 +66,17 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
                "tip_stretch": end["tip_stretch"]} if outcome == "crease" else
               {"volume_fraction": float(v[-1]), "d_over_ell": summary["final"]["d_over_ell"],
                "tip_stretch": float(lam[-1])})
-        gamma = cfg["wall_tension"]
+        gamma, units = cfg["wall_tension"], summary["units"]
         rows.append({"status": status, "point": point.name, "radius_over_ell": cfg["radius"] / cfg["gap"],
-                     "wall_tension": gamma, "wall_tension_over_mu_ell": gamma / (cfg["modulus"] * cfg["gap"] * 1e-3),
+                     "wall_tension": gamma, "wall_tension_over_mu_ell": gamma / (units["mu_Pa"] * units["ell_m"]),
                      "outcome": outcome, **at, "tip_stretch_min": float(np.min(lam)),
                      "wall_stretch": float(ds["wall_min_stretch"].values[ok][-1]),
-                     "target_volume": cfg["final_volume"], "stop_reason": summary["stop_reason"], "steps": int(summary["steps"]),
-                     "dofs": int(summary["mesh"]["dofs"]), "wall_s": float(summary["timing"]["wall_s"]),
-                     "volume_fraction_steps": v, "tip_stretch_steps": lam})
+                     "target_volume": cfg["final_volume"], "stop_reason": summary["stop_reason"],
+                     "steps": int(summary["steps"]), "dofs": int(summary["mesh"]["dofs"]),
+                     "wall_s": float(summary["timing"]["wall_s"]), "volume_fraction_steps": v,
+                     "tip_stretch_steps": lam})
     return sorted(rows, key=lambda r: (r.get("wall_tension", math.inf), r.get("radius_over_ell", math.inf)))
 
-
-def _num(value: Any, fmt: str) -> str:
-    return "" if value is None or not math.isfinite(value) else format(value, fmt)
 
 
 def threshold_table(rows: list[dict[str, Any]]) -> str:
@@ -92,10 +90,11 @@ def threshold_table(rows: list[dict[str, Any]]) -> str:
             lines.append(f"| | | | {r['outcome']} ({r['point']}) | | | | | | | | | |")
             continue
         lines.append(f"| {r['wall_tension']:g} | {r['wall_tension_over_mu_ell']:.3g} | {r['radius_over_ell']:.3g} "
-                     f"| {r['outcome']} | {_num(r['volume_fraction'], '.4f')} | {_num(r['d_over_ell'], '.3f')} "
-                     f"| {_num(r['tip_stretch'], '.3f')} | {_num(r['tip_stretch_min'], '.3f')} "
-                     f"| {_num(r['wall_stretch'], '.3f')} | `{r['stop_reason']}` | {r['steps']} | {r['dofs']} "
-                     f"| {_num(r['wall_s'], '.0f')} |")
+                     f"| {r['outcome']} | {table_cell(r['volume_fraction'], '.4f')} "
+                     f"| {table_cell(r['d_over_ell'], '.3f')} "
+                     f"| {table_cell(r['tip_stretch'], '.3f')} | {table_cell(r['tip_stretch_min'], '.3f')} "
+                     f"| {table_cell(r['wall_stretch'], '.3f')} | `{r['stop_reason']}` | {r['steps']} | {r['dofs']} "
+                     f"| {table_cell(r['wall_s'], '.0f')} |")
     return "\n".join(lines)
 
 
