@@ -25,7 +25,7 @@ $(DOCSTAMP): $(BIN)/python pyproject.toml
 
 venv: $(STAMP)
 
-# the paper in one command, on coarse meshes (175 s on 2 cores alone, 8-13 minutes shared); a rerun skips finished stages
+# the paper in one command, on coarse meshes (175-215 s on 2 cores alone, 8-13 minutes shared); a rerun skips finished stages
 demo: $(STAMP)
 	MPLBACKEND=agg $(BIN)/crease reproduce --quick --out runs/demo
 	@echo "report: $(CURDIR)/runs/demo/report.html (open it in a browser; figures in runs/demo/figures/)"
