@@ -414,9 +414,8 @@ def run_cycle(config: CycleConfig | None = None, out: str | Path = "runs/cycle",
         timing["wall_s"] = time.perf_counter() - t_start
         summary = {"kind": KIND, "stop_reason": run.stop["reason"], "stop_message": run.stop["message"],
                    "fits": fits, "transition": transition, "steps": len(records),
-                   "default_case": "R/ell = 2, plane strain, wall tension 0.2 N/m, no surface tension (the "
-                                   "stable furrow ends at its minimum of V with a smooth inclusion wall; the "
-                                   "paper's crease has no surface tension)",
+                   "case": f"R/ell = {cfg.radius / cfg.gap:.4g}, plane strain, {cfg.material}, wall tension "
+                           f"{cfg.wall_tension:g} N/m, no surface tension (the paper's crease has none)",
                    "units": {"length": "ell", "ell_m": cfg.ell, "mu_Pa": cfg.modulus},
                    "resumed_from_step": run.resumed_from,
                    "timing": timing, "versions": io.versions()}
