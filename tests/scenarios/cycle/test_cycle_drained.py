@@ -20,6 +20,7 @@ def test_small_inclusion_drains_before_the_furrow_ends(tmp_path):
     assert f"V/V0 = {DRAINED:g}" in summary["stop_message"]
     on_disk = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert on_disk["stop_reason"] == "no_crease_before_drained"
+    assert on_disk["case"].startswith("R/ell = 0.4167, plane strain, neo-hookean, wall tension 1 N/m")
     ds = xr.open_dataset(tmp_path / "run" / "branch.nc")
     v = ds.volume_fraction.values
     # the furrow written, deflated to the drained volume, monotonically (no minimum of V: no d_b)
