@@ -42,10 +42,12 @@ def _run(out: Path, *extra: str) -> subprocess.CompletedProcess:
     return subprocess.run(_cli(out, *extra), capture_output=True, text=True, env=ENV, timeout=300)
 
 
-def _kill_when(out: Path, ready, sig: signal.Signals, *extra: str) -> subprocess.CompletedProcess:
-    """Start the run, send ``sig`` as soon as ``ready(out)`` holds, and return the ended process."""
-    proc = subprocess.Popen(_cli(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=ENV)
+def _kill_when(out: Path, ready, sig: signal.Signals, *extra: str, command: list[str] | None = None
+               ) -> subprocess.CompletedProcess:
+    """Start the run (``command``, default the CLI), send ``sig`` as soon as ``ready(out)`` holds, and
+    return the ended process."""
+    proc = subprocess.Popen(command or _cli(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=ENV)
     deadline = time.time() + 120
     while proc.poll() is None and time.time() < deadline and not ready(out):
         time.sleep(0.005)
@@ -93,6 +95,24 @@ def _during_figures(out):
     return (out / "figures").exists()
 
 
+#: the CLI with the figures stage held open until the test's signal arrives: the figures of this coarse
+#: run take about a second, and a test process that is not scheduled for that long (a busy machine)
+#: signalled a run that had finished
+PAUSED = """
+import sys, time
+import crease.scenarios.furrow.job as job
+from crease.cli import app
+figures = job._figures
+def paused(rd, *args, **kwargs):
+    rd.figures.mkdir(exist_ok=True)
+    time.sleep(120)
+    return figures(rd, *args, **kwargs)
+job._figures = paused
+sys.argv = ["crease"] + sys.argv[1:]
+app()
+"""
+
+
 @pytest.mark.parametrize("sig, when, name", [
     (signal.SIGKILL, _at_step(1), "right after step 1"),
     (signal.SIGINT, _at_step(3), "inside the largest-step region"),
@@ -104,7 +124,8 @@ def _during_figures(out):
 def test_a_killed_run_resumes_to_the_uninterrupted_one(tmp_path, reference, sig, when, name):
     ref_summary, ref = reference
     out = tmp_path / "run"
-    killed = _kill_when(out, when, sig)
+    command = [sys.executable, "-c", PAUSED, *_cli(out)[3:]] if when is _during_figures else None
+    killed = _kill_when(out, when, sig, command=command)
     assert not (out / "summary.json").exists()
     if sig != signal.SIGKILL:
         # Ctrl-C and SIGTERM: one error line that says how to resume (after the fits' warnings, if
