@@ -88,27 +88,43 @@ def reference(tmp_path_factory):
 
 
 def _at_step(n):
-    return lambda out: _last_step(out) >= n
+    ready = lambda out: _last_step(out) >= n  # noqa: E731
+    ready.pause = str(n + 1)  # the run waits for the signal at the start of the next step
+    return ready
 
 
 def _during_figures(out):
     return (out / "figures").exists()
 
 
-#: the CLI with the figures stage held open until the test's signal arrives: the figures of this coarse
-#: run take about a second, and a test process that is not scheduled for that long (a busy machine)
-#: signalled a run that had finished
+_during_figures.pause = "figures"
+
+
+#: the CLI with the run held where the test's signal is to arrive: at the start of step ``n`` (before its
+#: solve), or in the figures stage. The run's last steps and its figures take a second or two, and a test
+#: process that was not scheduled for that long (a busy machine) signalled a run that had finished.
 PAUSED = """
 import sys, time
+import crease.scenarios.furrow.branch as branch
 import crease.scenarios.furrow.job as job
 from crease.cli import app
-figures = job._figures
-def paused(rd, *args, **kwargs):
-    rd.figures.mkdir(exist_ok=True)
-    time.sleep(120)
-    return figures(rd, *args, **kwargs)
-job._figures = paused
-sys.argv = ["crease"] + sys.argv[1:]
+where = sys.argv[1]
+if where == "figures":
+    figures = job._figures
+    def paused(rd, *args, **kwargs):
+        rd.figures.mkdir(exist_ok=True)
+        time.sleep(120)
+        return figures(rd, *args, **kwargs)
+    job._figures = paused
+else:
+    solve, held = branch.FurrowBranch.solve, []
+    def paused(self, step):
+        if step == int(where) and not held:
+            held.append(step)
+            time.sleep(120)
+        return solve(self, step)
+    branch.FurrowBranch.solve = paused
+sys.argv = ["crease"] + sys.argv[2:]
 app()
 """
 
@@ -124,8 +140,7 @@ app()
 def test_a_killed_run_resumes_to_the_uninterrupted_one(tmp_path, reference, sig, when, name):
     ref_summary, ref = reference
     out = tmp_path / "run"
-    command = [sys.executable, "-c", PAUSED, *_cli(out)[3:]] if when is _during_figures else None
-    killed = _kill_when(out, when, sig, command=command)
+    killed = _kill_when(out, when, sig, command=[sys.executable, "-c", PAUSED, when.pause, *_cli(out)[3:]])
     assert not (out / "summary.json").exists()
     if sig != signal.SIGKILL:
         # Ctrl-C and SIGTERM: one error line that says how to resume (after the fits' warnings, if
