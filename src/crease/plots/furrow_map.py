@@ -21,7 +21,8 @@ from typing import Any
 import numpy as np
 
 from crease.analysis.furrow import saved_furrow_end
-from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save, table_cell
+from crease.plots.style import (legend_below, new_figure, not_determined, panel_title, run_columns, save,
+                                table_cell, table_head)
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 3.6)
@@ -47,9 +48,7 @@ def furrow_map_rows(study_dir: Path | str) -> list[dict[str, Any]]:
                    gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
                    k_n2=_number(fit.get("k_fixed_exponent")), d_c_n2=_number(fit.get("d_c_fixed_exponent")),
                    k=_number(fit.get("k")), d_c=_number(fit.get("d_c")), exponent=_number(fit.get("exponent")),
-                   kappa_decades=_number(fit.get("kappa_decades")), stop_reason=summary["stop_reason"],
-                   steps=int(summary["steps"]), dofs=int(summary["mesh"]["dofs"]),
-                   wall_s=float(summary["timing"]["wall_s"]))
+                   kappa_decades=_number(fit.get("kappa_decades")), **run_columns(summary))
         rows.append(row)
     return sorted(rows, key=lambda r: r.get("radius_over_ell", math.inf))
 
@@ -58,10 +57,9 @@ def furrow_map_rows(study_dir: Path | str) -> list[dict[str, Any]]:
 def furrow_map_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: R/ell, the end of the stable furrow, d_b/ell, V_b/V0, kappa ell and the tip stretch at d_b,
     k and d_c/ell (n = 2), n free, the stop reason, steps, DOFs, wall time."""
-    lines = ["| $R/\\ell$ | end of the stable furrow | $d_b/\\ell$ | $V_b/V_0$ | $\\kappa\\ell$ at $d_b$ "
-             "| tip stretch at $d_b$ | $k$ ($n$ = 2) | $d_c/\\ell$ ($n$ = 2) | $n$ free (decades of $\\kappa$) "
-             "| the run's stop | steps | DOFs | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = table_head("$R/\\ell$", "end of the stable furrow", "$d_b/\\ell$", "$V_b/V_0$", "$\\kappa\\ell$ at $d_b$",
+                       "tip stretch at $d_b$", "$k$ ($n$ = 2)", "$d_c/\\ell$ ($n$ = 2)",
+                       "$n$ free (decades of $\\kappa$)", "the run's stop", "steps", "DOFs", "wall (s)")
     for r in rows:
         if r["status"] != "done":
             lines.append(f"| | not run: {r['reason']} | | | | | | | | | | | |")

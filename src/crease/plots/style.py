@@ -78,6 +78,18 @@ def table_cell(value, fmt: str, missing: str = "") -> str:
     return missing if value is None or not math.isfinite(value) else format(value, fmt)
 
 
+def table_head(*columns: str) -> list[str]:
+    """The header and the rule of a Markdown table with these columns."""
+    return ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+
+
+def run_columns(summary: dict) -> dict:
+    """What a study table shows of a finished run from its ``summary.json``: the stop reason, the steps,
+    the DOFs and the wall time (s)."""
+    return {"stop_reason": summary["stop_reason"], "steps": int(summary["steps"]),
+            "dofs": int(summary["mesh"]["dofs"]), "wall_s": float(summary["timing"]["wall_s"])}
+
+
 def free_corner(ax, x, y, size: tuple[float, float] = (0.42, 0.42), margin: float = 0.03) -> list[float]:
     """Bounds ``[x0, y0, w, h]`` (axes fraction) of an inset in the corner of ``ax`` that holds the
     fewest of the points ``(x, y)`` (data coordinates; the axes limits and scales set first)."""

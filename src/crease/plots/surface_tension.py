@@ -18,7 +18,8 @@ import numpy as np
 
 from crease.analysis.furrow import saved_furrow_end
 from crease.io import read_dataset
-from crease.plots.style import legend_below, new_figure, not_determined, panel_title, save, table_cell
+from crease.plots.style import (legend_below, new_figure, not_determined, panel_title, run_columns, save,
+                                table_cell, table_head)
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 3.4)
@@ -43,10 +44,8 @@ def furrow_end_rows(study_dir: Path | str) -> list[dict[str, Any]]:
             continue
         summary = json.loads((point / "summary.json").read_text())
         row.update(saved_furrow_end(point), gamma_over_mu_ell=float(summary["units"]["gamma_over_mu_ell"]),
-                   stop_reason=summary["stop_reason"], steps=int(summary["steps"]),
-                   dofs=int(summary["mesh"]["dofs"]), tip_size=float(summary["mesh"]["tip_size_ell"]),
-                   surface_size=float(summary["mesh"]["surface_size_ell"]),
-                   wall_s=float(summary["timing"]["wall_s"]))
+                   tip_size=float(summary["mesh"]["tip_size_ell"]),
+                   surface_size=float(summary["mesh"]["surface_size_ell"]), **run_columns(summary))
         rows.append(row)
     return sorted(rows, key=lambda r: (-r.get("tip_size", math.inf), -r.get("surface_size", math.inf),
                                        r["surface_tension"]))
@@ -74,10 +73,9 @@ def _kappa(r: dict[str, Any]) -> str:
 def furrow_end_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: the mesh, gamma/(mu ell), d_b/ell, V_b/V0, kappa ell, tip stretch, criterion, stop reason, steps,
     DOFs, wall time."""
-    lines = ["| mesh: tip, surface ($\\ell$) | $\\gamma/(\\mu\\ell)$ | $d_b/\\ell$ | $V_b/V_0$ "
-             "| $\\kappa\\ell$ at $d_b$ (the steps either side) | tip stretch at $d_b$ | end of the stable furrow "
-             "| the run's stop | steps | DOFs | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = table_head("mesh: tip, surface ($\\ell$)", "$\\gamma/(\\mu\\ell)$", "$d_b/\\ell$", "$V_b/V_0$",
+                       "$\\kappa\\ell$ at $d_b$ (the steps either side)", "tip stretch at $d_b$",
+                       "end of the stable furrow", "the run's stop", "steps", "DOFs", "wall (s)")
     for r in rows:
         crit = r.get("criterion") or f"not determined: {r.get('reason')}"
         mesh = f"{r['tip_size']:g}, {r['surface_size']:g}" if "tip_size" in r else ""

@@ -22,7 +22,8 @@ import numpy as np
 
 from crease.analysis.furrow import converged_steps, saved_furrow_end
 from crease.io import read_dataset
-from crease.plots.style import legend_below, new_figure, panel_title, save, table_cell
+from crease.plots.style import (legend_below, new_figure, panel_title, run_columns, save, table_cell,
+                                table_head)
 from crease.study.dataset import saved_points
 
 FIGSIZE = (8.4, 6.6)
@@ -71,9 +72,7 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
                      "wall_tension": gamma, "wall_tension_over_mu_ell": gamma / (units["mu_Pa"] * units["ell_m"]),
                      "outcome": outcome, **at, "tip_stretch_min": float(np.min(lam)),
                      "wall_stretch": float(ds["wall_min_stretch"].values[ok][-1]),
-                     "target_volume": cfg["final_volume"], "stop_reason": summary["stop_reason"],
-                     "steps": int(summary["steps"]), "dofs": int(summary["mesh"]["dofs"]),
-                     "wall_s": float(summary["timing"]["wall_s"]), "volume_fraction_steps": v,
+                     "target_volume": cfg["final_volume"], **run_columns(summary), "volume_fraction_steps": v,
                      "tip_stretch_steps": lam})
     return sorted(rows, key=lambda r: (r.get("wall_tension", math.inf), r.get("radius_over_ell", math.inf)))
 
@@ -82,9 +81,9 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
 def threshold_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: Gamma, R/ell, the outcome, V/V0, d/ell and the tip stretch there, the smallest tip
     stretch, the wall stretch, the stop reason, steps, DOFs, wall time."""
-    lines = ["| $\\Gamma$ (N/m) | $\\Gamma/(\\mu\\ell)$ | $R/\\ell$ | the furrow | $V/V_0$ | $d/\\ell$ "
-             "| tip stretch | smallest tip stretch | wall stretch | the run's stop | steps | DOFs | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = table_head("$\\Gamma$ (N/m)", "$\\Gamma/(\\mu\\ell)$", "$R/\\ell$", "the furrow", "$V/V_0$", "$d/\\ell$",
+                       "tip stretch", "smallest tip stretch", "wall stretch", "the run's stop", "steps", "DOFs",
+                       "wall (s)")
     for r in rows:
         if r["status"] != "done":
             lines.append(f"| | | | {r['outcome']} ({r['point']}) | | | | | | | | | |")
