@@ -1,5 +1,5 @@
 """Checks of a matplotlib figure shared by the figure tests: labelled, lettered panels, the legend
-outside every panel, insets over no data of their panel."""
+outside every panel, insets over no data of their panel (a twin y axis and a hidden axes are not panels)."""
 
 from __future__ import annotations
 
@@ -24,11 +24,22 @@ def _inside(bbox, pts) -> np.ndarray:
     return (pts[:, 0] > bbox.x0) & (pts[:, 0] < bbox.x1) & (pts[:, 1] > bbox.y0) & (pts[:, 1] < bbox.y1)
 
 
+def _is_twin(ax) -> bool:
+    """Whether ``ax`` is the second y axis of an earlier panel (``twinx``): it shares that panel's box."""
+    earlier = ax.figure.axes[:ax.figure.axes.index(ax)]
+    return any(other.get_position().bounds == ax.get_position().bounds for other in earlier)
+
+
+def lines_by_label(fig) -> dict:
+    """Every labelled line of the figure's axes, by its label."""
+    return {ln.get_label(): ln for ax in fig.axes for ln in ax.lines if not ln.get_label().startswith("_")}
+
+
 def check_layout(fig) -> None:
     """Labelled, lettered panels; the legend outside every panel; insets over no data of their panel."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
-    panels = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+    panels = [ax for ax in fig.axes if ax.get_label() != "<colorbar>" and ax.get_visible() and not _is_twin(ax)]
     letters = [ax.get_title(loc="left").split()[0] for ax in panels]
     assert letters == [f"({c})" for c in "abcdefgh"[:len(panels)]], letters
     for ax in panels:

@@ -5,9 +5,12 @@ from __future__ import annotations
 import math
 
 import matplotlib.image as mpimg
+import numpy as np
+import pytest
 
-from crease.plots.furrow_map import FIGSIZE, furrow_map_figure, furrow_map_table
+from crease.plots.furrow_map import FIGSIZE, build_furrow_map_figure, furrow_map_figure, furrow_map_table
 from crease.plots.style import DPI
+from tests.plots.figure_checks import check_layout, legend_texts, lines_by_label
 
 
 def _rows():
@@ -33,7 +36,22 @@ def test_table_says_not_determined_and_keeps_the_fit_of_every_point():
     assert "not run: the point failed: boom" in table[6]
 
 
-def test_figure(tmp_path):
-    png = furrow_map_figure(_rows(), tmp_path / "map.png", reference={1.5: (1.105, 5.31), 2.0: (1.417, 5.52)})
-    img = mpimg.imread(png)
-    assert img.shape[:2] == (round(FIGSIZE[1] * DPI), round(FIGSIZE[0] * DPI))
+def test_figure_draws_d_b_and_d_c_only_where_the_furrow_ended_and_names_the_others():
+    fig = build_furrow_map_figure(_rows(), reference={1.5: (1.105, 5.31), 2.0: (1.417, 5.52)}, reference_label="ref")
+    check_layout(fig)
+    lines = lines_by_label(fig)
+    d_b = lines["$d_b$, $\\gamma/\\mu\\ell$ = 0.008"]
+    assert list(d_b.get_xdata()) == [0.4, 0.6, 1.5, 2.0]
+    y = np.asarray(d_b.get_ydata(), float)
+    assert np.all(np.isnan(y[:2])) and y[2:] == pytest.approx([1.2, 1.6])  # not drawn where not determined
+    d_c = lines["$d_c$ of eq. (1), $n$ = 2"]  # eq. (1) only where the tip sharpened to an end
+    assert list(d_c.get_xdata()) == [1.5, 2.0] and list(d_c.get_ydata()) == pytest.approx([1.275, 1.7])
+    assert list(lines["$d_b$, ref"].get_ydata()) == [1.105, 1.417]
+    assert list(lines["tip stretch at $d_b$ (right)"].get_ydata())[2:] == [0.45, 0.45]
+    assert any("d_b at R/ell = 0.4, 0.6: not determined (no minimum of V before the run ended" in t
+               for t in (t.replace("\n", " ") for t in legend_texts(fig)))
+
+
+def test_figure_file(tmp_path):
+    png = furrow_map_figure(_rows(), tmp_path / "map.png")
+    assert mpimg.imread(png).shape[:2] == (round(FIGSIZE[1] * DPI), round(FIGSIZE[0] * DPI))

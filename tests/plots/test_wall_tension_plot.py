@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from crease.plots.style import DPI
-from crease.plots.wall_tension import FIGSIZE, furrow_outcome, threshold_figure, threshold_table
+from crease.plots.wall_tension import (FIGSIZE, build_threshold_figure, furrow_outcome, threshold_figure,
+                                       threshold_table)
+from tests.plots.figure_checks import check_layout
 
 
 @pytest.mark.parametrize("stop, criterion, final, outcome", [
@@ -48,7 +50,26 @@ def test_table_has_one_row_per_point_with_its_outcome():
     assert "the point failed (wall-tension=4.0,radius=0.6)" in table[6]
 
 
-def test_figure(tmp_path):
+def test_figure_draws_each_furrow_and_marks_its_outcome():
+    rows = _rows()
+    fig = build_threshold_figure(rows)
+    check_layout(fig)
+    a, b, c, d = fig.axes
+    assert not c.get_visible()  # two wall tensions: panel (c) unused
+    for ax, gamma in ((a, 1.0), (b, 2.0)):
+        for r in (r for r in rows if r.get("wall_tension") == gamma):
+            curve = next(ln for ln in ax.lines if ln.get_label() == f"$R/\\ell$ = {r['radius_over_ell']:g}")
+            assert np.array_equal(curve.get_xdata(), r["volume_fraction_steps"])
+            assert np.array_equal(curve.get_ydata(), r["tip_stretch_steps"])
+            end = next(ln for ln in ax.lines if ln.get_label() == r["outcome"]
+                       and ln.get_ydata()[0] == r["tip_stretch"])
+            assert end.get_xdata()[0] == r["volume_fraction"]
+    # (d): each (R/ell, Gamma) once, by its outcome; the failed point is not drawn
+    drawn = sorted((ln.get_label(), ln.get_xdata()[0], ln.get_ydata()[0]) for ln in d.lines)
+    assert drawn == sorted((r["outcome"], r["radius_over_ell"], r["wall_tension"]) for r in rows
+                           if r["status"] == "done")
+
+
+def test_figure_file(tmp_path):
     png = threshold_figure(_rows(), tmp_path / "wt.png")
-    img = mpimg.imread(png)
-    assert img.shape[:2] == (round(FIGSIZE[1] * DPI), round(FIGSIZE[0] * DPI))
+    assert mpimg.imread(png).shape[:2] == (round(FIGSIZE[1] * DPI), round(FIGSIZE[0] * DPI))

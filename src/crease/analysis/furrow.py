@@ -693,9 +693,9 @@ def stable_furrow_end(ds: xr.Dataset, stop_reason: str | None = None,
     return _not_ended(f"no minimum of V before the run ended ({stop_reason or 'stop reason not given'})")
 
 
-def saved_furrow_end(run_dir) -> dict[str, Any]:
-    """:func:`stable_furrow_end` of a saved furrow run (its ``branch.nc``, and the stop reason, place and
-    ``last_unfolded_step`` from its ``summary.json``)."""
+def saved_furrow_end(run_dir, branch: xr.Dataset | None = None) -> dict[str, Any]:
+    """:func:`stable_furrow_end` of a saved furrow run (its ``branch.nc``, or ``branch`` where the caller
+    has read it, and the stop reason, place and ``last_unfolded_step`` from its ``summary.json``)."""
     import json
     from pathlib import Path
 
@@ -704,7 +704,8 @@ def saved_furrow_end(run_dir) -> dict[str, Any]:
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
     where = summary.get("stop_where_ell")
-    return stable_furrow_end(read_dataset(run_dir / "branch.nc"), summary["stop_reason"],
+    branch = read_dataset(run_dir / "branch.nc") if branch is None else branch
+    return stable_furrow_end(branch, summary["stop_reason"],
                              where[0] if where else None,
                              (summary.get("stop_details") or {}).get("last_unfolded_step"))
 

@@ -53,7 +53,6 @@ def furrow_map_rows(study_dir: Path | str) -> list[dict[str, Any]]:
     return sorted(rows, key=lambda r: r.get("radius_over_ell", math.inf))
 
 
-
 def furrow_map_table(rows: list[dict[str, Any]]) -> str:
     """Markdown: R/ell, the end of the stable furrow, d_b/ell, V_b/V0, kappa ell and the tip stretch at d_b,
     k and d_c/ell (n = 2), n free, the stop reason, steps, DOFs, wall time."""
@@ -74,9 +73,13 @@ def furrow_map_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def furrow_map_figure(rows: list[dict[str, Any]], path: Path | str, *,
-                      reference: dict[float, tuple[float, float]] | None = None,
-                      reference_label: str = r"$\gamma = 0$") -> Path:
+def furrow_map_figure(rows: list[dict[str, Any]], path: Path | str, **kwargs) -> Path:
+    """Write :func:`build_furrow_map_figure` of ``rows`` (``kwargs``: its reference) to ``path``."""
+    return save(build_furrow_map_figure(rows, **kwargs), path)
+
+
+def build_furrow_map_figure(rows: list[dict[str, Any]], *, reference: dict[float, tuple[float, float]] | None = None,
+                            reference_label: str = r"$\gamma = 0$"):
     """(a) d_b/ell and d_c/ell (n = 2), (b) kappa ell and the tip stretch at d_b, against R/ell. The points
     whose d_b is not determined are listed in the legend with their reason, not drawn (nor their d_c). ``reference``:
     R/ell -> (d_b/ell, kappa ell at d_b) without surface tension, marked."""
@@ -121,4 +124,4 @@ def furrow_map_figure(rows: list[dict[str, Any]], path: Path | str, *,
         panel_title(x, letter, title)
     bx.set_yscale("log")
     legend_below(fig, ncols=2)
-    return save(fig, path)
+    return fig

@@ -57,8 +57,6 @@ def stable_furrow_end_not_run(status: str, failure: str) -> dict[str, Any]:
             "kappa_ell": math.nan, "tip_stretch": math.nan, "gamma_over_mu_ell": math.nan}
 
 
-
-
 def _num(value: Any, fmt: str) -> str:
     return table_cell(value, fmt, "not determined")
 

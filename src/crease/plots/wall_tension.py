@@ -59,7 +59,7 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
         cfg = tomllib.loads((point / "config.toml").read_text())
         summary = json.loads((point / "summary.json").read_text())
         ds = read_dataset(point / "branch.nc")
-        end = saved_furrow_end(point)
+        end = saved_furrow_end(point, ds)
         ok = converged_steps(ds)
         v, lam = ds["volume_fraction"].values[ok], ds["tip_stretch"].values[ok]
         outcome = furrow_outcome(summary["stop_reason"], end, float(v[-1]), cfg["final_volume"])
@@ -75,7 +75,6 @@ def threshold_rows(study_dir: Path | str) -> list[dict[str, Any]]:
                      "target_volume": cfg["final_volume"], **run_columns(summary), "volume_fraction_steps": v,
                      "tip_stretch_steps": lam})
     return sorted(rows, key=lambda r: (r.get("wall_tension", math.inf), r.get("radius_over_ell", math.inf)))
-
 
 
 def threshold_table(rows: list[dict[str, Any]]) -> str:
@@ -98,9 +97,14 @@ def threshold_table(rows: list[dict[str, Any]]) -> str:
 
 
 def threshold_figure(rows: list[dict[str, Any]], path: Path | str) -> Path:
-    """(a)-(c) the tip stretch against V/V0 for each wall tension (one curve per R/ell, its end marked
-    by its outcome), with the flat surface's creasing stretch lambda_0; (d) the outcome of each
-    (R/ell, Gamma)."""
+    """Write :func:`build_threshold_figure` of ``rows`` to ``path``."""
+    return save(build_threshold_figure(rows), path)
+
+
+def build_threshold_figure(rows: list[dict[str, Any]]):
+    """(a)-(c) the tip stretch against V/V0 for each wall tension, up to three (one curve per R/ell, its
+    end marked by its outcome), with the flat surface's creasing stretch lambda_0; the next letter, the
+    outcome of each (R/ell, Gamma). Unused panels are hidden."""
     from crease.scenarios.block.config import VANISHING_STRETCH
 
     done = [r for r in rows if r["status"] == "done"]
@@ -138,8 +142,8 @@ def threshold_figure(rows: list[dict[str, Any]], path: Path | str) -> Path:
     ax.margins(0.15)
     ax.set_xlabel(r"$R/\ell$")
     ax.set_ylabel(r"wall tension $\Gamma$ (N/m)")
-    panel_title(ax, "d", "the outcome of each furrow")
+    panel_title(ax, "abcd"[len(gammas[:3])], "the outcome of each furrow")
     for extra in axes[len(gammas[:3]):3]:
         extra.set_visible(False)
     legend_below(fig, ncols=3)
-    return save(fig, path)
+    return fig
