@@ -1,8 +1,8 @@
 """``crease bend`` end to end: the default run (four bent creases of L = 0.012-0.005 H, the last refined to
 1e-4 X_C at C and T) and the same branch on a second mesh, both from one seeded crease.
 
-The second mesh has its surface layer, fold and bulk elements 0.7 times as large (C and T as the
-branch's: 1e-2 and 1e-3 X_C); the crease strain of each branch is extrapolated to L -> 0.
+The second mesh is the coarser one: its surface layer, fold and bulk elements are 1.4 times as large
+(C and T as the branch's: 1e-2 and 1e-3 X_C); the crease strain of each branch is extrapolated to L -> 0.
 """
 
 import json
@@ -18,6 +18,8 @@ from crease.scenarios.bend.job import SEED_PATH, SEED_REFERENCE_LENGTH, bent_bra
 from crease.scenarios.bend.model import BendModel
 from crease.scenarios.block.model import solve_crease
 
+#: the second mesh's element sizes against the default's (C and T kept)
+SECOND_MESH_SCALE = 1.4
 #: |crease strain (second mesh) - crease strain (default mesh)| stays below this (measured: docs/bend.md)
 STRAIN_BOUND = 1e-4
 #: the last crease's face strain on the branch's mesh and refined at C and T agree to this
@@ -43,24 +45,24 @@ def bend_run(tmp_path_factory, seed):
 
 
 @pytest.fixture(scope="module")
-def second_mesh(seed, bend_run):
+def second_mesh(seed):
     cfg = BendConfig()
-    grading = replace(BendConfig(mesh_scale=0.7).grading(), tip_size=seed.mesh_options.tip_size,
+    grading = replace(BendConfig(mesh_scale=SECOND_MESH_SCALE).grading(), tip_size=seed.mesh_options.tip_size,
                       cusp_size=seed.mesh_options.cusp_size)
-    fine = seed.carried_to(mesh_options=grading)
+    coarse = seed.carried_to(mesh_options=grading)
     a, b, n = cfg.fold_lengths
-    records = [r for _, r in bent_branch(fine, [float(v) for v in np.geomspace(a, b, int(n))])]
+    records = [r for _, r in bent_branch(coarse, [float(v) for v in np.geomspace(a, b, int(n))])]
     return crease_strain_fit([r["fold_length"] for r in records], [r["face_strain"] for r in records]), records
 
 
 @pytest.mark.slow
 def test_crease_strain_is_converged_on_two_meshes(bend_run, second_mesh):
     _, s = bend_run
-    fine, records = second_mesh
+    coarse, records = second_mesh
     default = s["fits"]["crease_strain"]
-    assert default["crease_strain"] is not None and fine["crease_strain"] is not None, (default, fine)
-    assert records[-1]["dofs"] > 1.5 * s["mesh"]["branch_dofs"][-1]
-    assert abs(fine["crease_strain"] - default["crease_strain"]) < STRAIN_BOUND
+    assert default["crease_strain"] is not None and coarse["crease_strain"] is not None, (default, coarse)
+    assert s["mesh"]["branch_dofs"][-1] > 1.4 * records[-1]["dofs"]
+    assert abs(coarse["crease_strain"] - default["crease_strain"]) < STRAIN_BOUND
     # the crease first appears where the compressed block's does: 1 - lambda_0 = 0.3526
     assert s["crease_strain"] == pytest.approx(1 - 0.6474, abs=2e-3)
     assert abs(s["mesh_convergence"]["difference"]) < REFINED_BOUND
