@@ -143,6 +143,34 @@ class CreaseModel(CreasedBody):
     def energy_difference(self) -> float:
         return self.energy() - homogeneous_energy(self.stretch, self.domain.area, self.material)
 
+    def tension_response(self, tensions: tuple[float, ...] = (1e-7, 3e-7), *, faces: bool = True) -> list[float]:
+        """The first-order shift of this crease's compression by a surface tension gamma (units mu H):
+        ``(lambda(gamma) - lambda) / gamma`` for each of ``tensions``, X_C held and K = 0 at C solved
+        again, with gamma on the free surface beyond C and, if ``faces``, on the faces in contact too (no
+        adhesion). The solved state is restored afterwards; the faces' tension term stays in the
+        Lagrangian at zero (docs/adhesion.md: what a small tension does to the crease)."""
+        if not hasattr(self, "_face_tension"):
+            self._face_tension = ngs.Parameter(0.0)
+            self.body.add_surface_tension(self._face_tension, "fold")
+        start, stretch, report = self.state.vec.CreateVector(), self.stretch, self.last_solve
+        start.data = self.state.vec
+        slopes = []
+        try:
+            for gamma in tensions:
+                self.state.vec.data = start
+                self.set_stretch(stretch)
+                self.surface_tension.Set(gamma)
+                self._face_tension.Set(gamma if faces else 0.0)
+                self.solve_fold()
+                slopes.append((self.stretch - stretch) / gamma)
+        finally:
+            self.surface_tension.Set(0.0)
+            self._face_tension.Set(0.0)
+            self.state.vec.data = start
+            self.set_stretch(stretch)
+            self.last_solve = report
+        return slopes
+
     def uncreased_field(self, points: np.ndarray, stretch: float):
         """(u_x, u_y, p) of the uncreased state at ``stretch`` at the reference ``points`` (n, 2): the
         homogeneous compression about the bottom on the axis (``transfer_state`` splits it off)."""
