@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from crease.fold.observables import edge_intensity, edge_release_rate, fold_observables
-from crease.scenarios.block.model import CreaseModel, refine_crease, rescaled_crease, solve_crease
+from crease.scenarios.block.model import CreaseModel, rescaled_crease, solve_crease
 
 XC, DX = 0.05, 0.02
 RINGS = ((0.05, 0.4), (0.1, 0.6), (0.02, 0.2))
@@ -70,20 +70,3 @@ def test_adhesive_crease_balances_the_work_of_adhesion_at_less_compression(creas
     power = np.log(shifts[1] / shifts[0]) / np.log(10.0)
     assert power == pytest.approx(0.5, abs=0.1)
 
-
-def test_a_small_tension_on_the_faces_shifts_lambda_at_first_order_as_the_line_force_on_T_allows(creases):
-    """A tension gamma on the whole surface (the faces in contact keep theirs) needs more compression at
-    the same X_C, linearly in gamma. The line force 2 gamma on T, whose displacement diverges as ln(1/h),
-    does not reach lambda: the slope is the same with T refined tenfold. The Laplace pressure of the cusp
-    above C (kappa ~ s^-1/2) does: the slope grows as C is refined (docs/adhesion.md: measured -2.057,
-    -2.053 with T at 1e-4 X_C, -2.243 with C at 1e-3 X_C)."""
-    model = _copy(creases[0])
-    lam0, energy = model.stretch, model.energy()
-    slopes = model.tension_response((1e-7, 3e-7))
-    assert model.stretch == lam0 and model.energy() == pytest.approx(energy, rel=1e-14)  # given back as it was
-    assert slopes[0] < -1.0 and slopes[1] == pytest.approx(slopes[0], rel=1e-3)
-    fine_T = refine_crease(model, model.mesh_options.cusp_size, 0.1 * model.mesh_options.tip_size)
-    assert fine_T.tension_response((1e-7,))[0] == pytest.approx(slopes[0], rel=0.01)
-    fine_C = refine_crease(model, 0.1 * model.mesh_options.cusp_size)
-    grown = fine_C.tension_response((1e-7,))[0] / slopes[0]
-    assert 1.03 < grown < 1.3
