@@ -27,6 +27,8 @@ def test_default_fold_converges_to_the_fig4_crease(default_runs):
     assert s["fits"]["cusp"]["decades"] >= 5.0
     assert s["fits"]["traction"]["exponent"] == pytest.approx(0.5, rel=0.03)
     assert s["contact"]["max_penetration"] < 1e-12
+    # a small surface tension shifts lambda by -A gamma/(mu L), A -> 0.070 on short creases (docs/adhesion.md)
+    assert s["surface_tension"]["A"] == pytest.approx(0.070, rel=0.03)
 
 
 def test_the_last_solve_converged_with_full_newton_steps(default_runs):

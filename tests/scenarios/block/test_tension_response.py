@@ -7,6 +7,8 @@ Measured (docs/adhesion.md): A = 0.088, 0.075, 0.071, 0.070 at L = 0.043, 0.021,
 L = 0.011 H the slope moves by less than 1 % a decade of refinement at C or at T.
 """
 
+import math
+
 import pytest
 
 from crease.fold.observables import fold_observables
@@ -50,3 +52,18 @@ def test_the_response_scales_as_one_over_l(short_crease):
     shorter = rescaled_crease(short_crease, 0.00625)
     a = [m.tension_response((1e-7,))[0] * fold_observables(m).fold_length for m in (short_crease, shorter)]
     assert a[1] == pytest.approx(a[0], rel=0.02)
+
+
+def test_the_run_reports_the_shift_and_says_why_not_with_adhesion(short_crease):
+    from crease.scenarios.block.config import CreaseConfig
+    from crease.scenarios.block.job import SHIFT_WITH_ADHESION, _tension_summary, tension_shift
+
+    L = fold_observables(short_crease).fold_length
+    a = tension_shift(short_crease)
+    assert a == pytest.approx(-short_crease.tension_response((1e-7,))[0] * L, rel=1e-12)
+    cfg = CreaseConfig()
+    s = _tension_summary(a, L, cfg)
+    assert s["dlambda_dgamma_m_per_N"] == pytest.approx(-a / (cfg.modulus * L * cfg.block_size * 1e-3))
+    assert math.isnan(tension_shift(short_crease, adhesion=1e-3))
+    none = _tension_summary(float("nan"), L, CreaseConfig(adhesion=1e-3))
+    assert none["A"] is None and none["reason"] == SHIFT_WITH_ADHESION

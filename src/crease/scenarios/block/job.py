@@ -77,6 +77,30 @@ def crease_state(model: CreaseModel) -> dict:
     }
 
 
+#: the surface tensions (mu H) of the first-order response ``tension_shift``: linear to 4e-5 relative
+#: at L = 0.011 H, and below the 0.15 mu h_T at which the line force on T stalls Newton at h_T = 1e-3 X_C
+#: down to X_C = 0.0014 H (docs/adhesion.md)
+SHIFT_TENSION = 1e-7
+#: why ``tension_shift`` has no value with adhesion
+SHIFT_WITH_ADHESION = ("the first-order response is of the Signorini end (K = 0 at C); with adhesion the end "
+                       "of contact is the adhesive balance, whose response to a tension is not computed")
+
+
+def tension_shift(model: CreaseModel, adhesion: float = 0.0) -> float:
+    """A of lambda(gamma) = lambda - A gamma / (mu L): the first-order shift of the crease's compression by a
+    surface tension gamma on the whole surface (the faces in contact keeping theirs), at fixed X_C, from
+    ``CreaseModel.tension_response`` on ``model``'s mesh (the branch's: C at 1e-2, T at 1e-3 X_C); NaN
+    with adhesion (``SHIFT_WITH_ADHESION``) or if the solve fails."""
+    if adhesion:
+        return math.nan
+    try:
+        slope = model.tension_response((SHIFT_TENSION,))[0]
+    except ConvergenceError as exc:
+        log.warning("no tension shift: %s", exc)
+        return math.nan
+    return -slope * fold_observables(model).fold_length
+
+
 def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: int = 8) -> CreaseModel:
     """Rescale the crease (X_C) until ``value(model) = target`` (secant in ln X_C; for the fold length,
     ``_aim_fold_length``)."""
@@ -162,6 +186,10 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
         "complementarity": (col("complementarity"), "1", "max |min(gap / X_C, traction / mu)|"),
         "active_vertices": (col("active_vertices"), "1", "surface vertices in contact"),
         "dofs": (col("dofs"), "1", "degrees of freedom of the refined mesh"),
+        **({"tension_shift": (np.array([r.get("tension_shift", np.nan) for r in records], dtype=float), "1",
+                              "A of lambda(gamma) = lambda - A gamma / (mu L), first order in a surface tension "
+                              "gamma on the whole surface (NaN: not determined, summary.json says why)")}
+           if any("tension_shift" in r for r in records) else {}),
         "profile_x": ((("step", "profile"), ragged("profile_x", H)), "m",
                       "free surface above C: x from the symmetry line"),
         "profile_y": ((("step", "profile"), ragged("profile_y", H)), "m", "free surface above C: y from C, up"),
@@ -184,6 +212,19 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
                   "mu": (mu, "Pa", "shear modulus (stress unit of the computation)")}
     return io.branch_dataset(KIND, np.arange(len(records)), variables, parameters=parameters,
                              attrs={"geometry": "plane", "material": cfg.material}, step_name="crease state of the sweep")
+
+
+def _tension_summary(shift: float, fold_length: float, config: CreaseConfig) -> dict:
+    """The summary's first-order response of the last crease to a surface tension (``tension_shift``)."""
+    out = {"law": "lambda(gamma) = lambda - A gamma / (mu L), to first order in gamma / (mu L)",
+           "surfaces": "the whole surface, the faces in contact keeping their tension (no adhesion)",
+           "mesh": "the branch's: C at 1e-2 X_C, T at 1e-3 X_C"}
+    if math.isfinite(shift):
+        # d lambda / d gamma = -A / (mu L), gamma in N/m
+        return {**out, "A": shift, "dlambda_dgamma_m_per_N": -shift / (config.modulus * fold_length
+                                                                      * config.block_size * 1e-3)}
+    reason = SHIFT_WITH_ADHESION if config.adhesion else "the solve with the tension did not converge"
+    return {**out, "A": None, "dlambda_dgamma_m_per_N": None, "reason": reason}
 
 
 def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False) -> dict:
@@ -226,9 +267,10 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
         for k, (name, value, target, tol) in enumerate(targets[len(records):], start=len(records) + 1):
             log.info("step %d/%d: the crease at %s = %.5g", k, len(targets), name, target)
             coarse = _secant(coarse, value, target, tol=tol)
+            shift = tension_shift(coarse, config.adhesion)
             log.info("refining C and T to %g and %g X_C", config.cusp_size, config.tip_size)
             model = refine_crease(coarse, config.cusp_size, config.tip_size)
-            records.append(crease_state(model))
+            records.append({**crease_state(model), "tension_shift": shift})
             job.checkpoint.save(len(records) - 1, records[-1], coarse.state_arrays(), {"steps": len(records)})
         if model is None:
             # every step was finished before a restart: the last refined state is rebuilt for the fields
@@ -253,6 +295,7 @@ def run_fold(config: CreaseConfig, out, *, threads: int = 2, force: bool = False
             "edge": {"intensity": float(last.edge_intensity), "release_rate": float(last.release_rate)},
             "stretch": float(last.stretch), "fold_length": float(last.fold_length),
             "energy_difference": float(last.energy_difference),
+            "surface_tension": _tension_summary(float(last.tension_shift), float(last.fold_length), config),
             "fits": fits,
             "contact": {"max_penetration": float(ds.max_penetration.max()),
                         "max_tension": float(ds.max_tension.max()),
