@@ -268,8 +268,11 @@ class MaterialChoice(Config):
                 need(value is None, option, f"unset unless --material {owner}", value)
 
     def material_summary(self) -> dict:
-        """The solid and its parameter, for a summary.json."""
-        return {k: getattr(self, k) for k in ("material", "gent_jm", "mooney_fraction", "bulk_modulus")}
+        """The solid and the parameter it was made with (a default included), for a summary.json."""
+        solid = self.solid
+        return {"material": self.material, "gent_jm": getattr(solid, "jm", None),
+                "mooney_fraction": getattr(solid, "fraction", None),
+                "bulk_modulus": getattr(solid, "bulk_modulus", None)}
 
     @property
     def solid(self) -> Material:
