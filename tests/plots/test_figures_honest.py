@@ -168,6 +168,8 @@ def test_the_crease_branch_figure_is_lettered_and_says_when_the_fold_law_is_not_
                      "energy": (np.zeros(n), "J/m", "E"),
                      "energy_difference": (-2.0 * L**4 * mu * H**2, "J/m", "E - E_h"),
                      "edge_intensity": (np.zeros(n), "Pa m^(1/2)", "K at C")}
+        if determined:  # the first-order tension shift of each crease but one (not in the other branch)
+            variables["tension_shift"] = (np.where(np.arange(n) == 2, np.nan, 0.07 + 0.4 * L), "1", "A")
         for name, units in (("fold_reference_length", "m"), ("y_T", "m"), ("y_C", "m"), ("max_penetration", "m"),
                             ("profile_x", "m"), ("profile_y", "m"), ("traction_distance", "m"),
                             ("max_tension", "Pa"), ("traction", "Pa")):  # not drawn here
@@ -181,11 +183,17 @@ def test_the_crease_branch_figure_is_lettered_and_says_when_the_fold_law_is_not_
         check_layout(fig)
         texts = [" ".join(t.split()) for t in legend_texts(fig)]  # long entries are wrapped
         fitted = [ln for ln in fig.axes[0].lines if ln.get_gid() == "fit-fold"]
+        shift = [ln for ln in fig.axes[2].lines if ln.get_gid() == "tension-shift"]
         if determined:
             assert fitted and any("lambda_0 = 0.6474" in t for t in texts), texts
+            kept = np.arange(n) != 2
+            np.testing.assert_allclose(shift[0].get_xdata(), L[kept], rtol=1e-14)
+            np.testing.assert_array_equal(shift[0].get_ydata(), (0.07 + 0.4 * L)[kept])
+            assert "(c) A of 1 of 6 creases: not determined (not linear in gamma on its mesh)" in texts, texts
         else:
-            assert not fitted
+            assert not fitted and not shift
             assert "(a) L = c sqrt(H (lambda_0 - lambda)): not determined (3 creases (need 4))" in texts, texts
+            assert "(c) A of lambda(gamma) = lambda - A gamma / (mu L): not determined (not in this branch)" in texts
 
 
 def test_a_tip_stretch_that_follows_no_law_is_not_determined():

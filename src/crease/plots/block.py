@@ -121,8 +121,9 @@ def branch_figure(run: Path | str, out: Path | str | None = None) -> Path:
     """Write ``figures/branch.png`` of a ``--stretch-range`` run: (a) the fold length against the
     compression with the fit ``L = c sqrt(H (lambda_0 - lambda))`` (inset: L^2, a straight line ending at
     lambda_0), (b) the energy difference ``-Delta E`` against L, log-log, with the slope-4 guide of the
-    Landau picture (docs/crease.md). Reads ``branch.nc``; the fit (4 steps or more) is made again from
-    it, as ``fits.fold_length`` of the summary was."""
+    Landau picture (docs/crease.md), (c) the first-order shift A of each crease by a small surface
+    tension, lambda(gamma) = lambda - A gamma/(mu L) (docs/adhesion.md). Reads ``branch.nc``; the fit (4
+    steps or more) is made again from it, as ``fits.fold_length`` of the summary was."""
     return save(build_branch_figure(run), Path(out) if out is not None else Path(run) / "figures" / "branch.png")
 
 
@@ -135,8 +136,8 @@ def build_branch_figure(run: Path | str):
     ds = block_units(saved)
     lam, L, dE = ds.stretch.values, ds.fold_length.values, ds.energy_difference.values
     fit = fold_length_vs_stretch_fit(lam, L) if lam.size >= 4 else None
-    fig = new_figure((10, 4.2))
-    ax_a, ax_b = fig.subplots(1, 2)
+    fig = new_figure((14, 4.2))
+    ax_a, ax_b, ax_c = fig.subplots(1, 3)
     ax_a.plot(lam, L, "o", label="equilibrium creases")
     determined = fit is not None and fit["c"] is not None
     if determined:
@@ -169,7 +170,27 @@ def build_branch_figure(run: Path | str):
     ax_b.set_xlabel("fold length L / H")
     ax_b.set_ylabel("-Delta E / (mu H^2)")
     panel_title(ax_b, "b", "energy of the crease")
+    _draw_tension_shift(ax_c, ds)
     legend_below(fig)
     return fig
+
+
+def _draw_tension_shift(ax, ds) -> None:
+    """(c) A of lambda(gamma) = lambda - A gamma/(mu L) against L (``tension_shift``; docs/adhesion.md)."""
+    shift = ds["tension_shift"].values if "tension_shift" in ds else np.full(ds.sizes["step"], np.nan)
+    ok = np.isfinite(shift)
+    if ok.any():
+        ax.plot(ds.fold_length.values[ok], shift[ok], "s", color="tab:green", gid="tension-shift",
+                label="A of lambda(gamma) = lambda - A gamma / (mu L), first order in gamma")
+        if not ok.all():
+            not_determined(ax, f"A of {np.count_nonzero(~ok)} of {ok.size} creases",
+                           "not linear in gamma on its mesh")
+    else:
+        not_determined(ax, "A of lambda(gamma) = lambda - A gamma / (mu L)",
+                       "not in this branch" if "tension_shift" not in ds
+                       else "with adhesion, or not linear in gamma on its mesh")
+    ax.set_xlabel("fold length L / H")
+    ax.set_ylabel("A")
+    panel_title(ax, "c", "a small surface tension")
 
 

@@ -56,7 +56,8 @@ def test_the_response_scales_as_one_over_l(short_crease):
 
 def test_the_run_reports_the_shift_and_says_why_not_with_adhesion(short_crease):
     from crease.scenarios.block.config import CreaseConfig
-    from crease.scenarios.block.job import SHIFT_WITH_ADHESION, _tension_summary, tension_shift
+    from crease.scenarios.block.job import (SHIFT_NOT_DETERMINED, SHIFT_WITH_ADHESION, _tension_summary,
+                                            tension_shift)
 
     L = fold_observables(short_crease).fold_length
     a = tension_shift(short_crease)
@@ -67,3 +68,14 @@ def test_the_run_reports_the_shift_and_says_why_not_with_adhesion(short_crease):
     assert math.isnan(tension_shift(short_crease, adhesion=1e-3))
     none = _tension_summary(float("nan"), L, CreaseConfig(adhesion=1e-3))
     assert none["A"] is None and none["reason"] == SHIFT_WITH_ADHESION
+    assert _tension_summary(float("nan"), L, cfg)["reason"] == SHIFT_NOT_DETERMINED
+
+
+def test_a_response_that_is_not_linear_is_not_determined():
+    from crease.scenarios.block.job import SHIFT_LINEARITY, tension_shift
+
+    class Bent:  # slopes at the two tensions further apart than SHIFT_LINEARITY
+        def tension_response(self, tensions):
+            return [-2.0, -2.0 * (1 + 2 * SHIFT_LINEARITY)]
+
+    assert math.isnan(tension_shift(Bent()))

@@ -80,7 +80,15 @@ def crease_state(model: CreaseModel) -> dict:
 #: the surface tensions (mu H) of the first-order response ``tension_shift``: linear to 4e-5 relative
 #: at L = 0.011 H, and below the 0.15 mu h_T at which the line force on T stalls Newton at h_T = 1e-3 X_C
 #: down to X_C = 0.0014 H (docs/adhesion.md)
-SHIFT_TENSION = 1e-7
+SHIFT_TENSIONS = (1e-7, 3e-7)
+#: the two slopes agree to this, or A is not determined (measured: 4e-5 to 1.3e-4 on the creases of a
+#: branch; 4e-2 on one mesh of X_C = 0.0391 H, whose neighbours at X_C (1 +- 1.5 %) agree to 1e-4 and give
+#: an A 13 % lower)
+SHIFT_LINEARITY = 2e-3
+#: why ``tension_shift`` has no value without adhesion
+SHIFT_NOT_DETERMINED = (f"lambda(gamma) is not linear between {SHIFT_TENSIONS[0]:g} and {SHIFT_TENSIONS[1]:g} "
+                        f"mu H on this mesh (slopes {SHIFT_LINEARITY:g} apart or more), or the solve with the "
+                        "tension did not converge")
 #: why ``tension_shift`` has no value with adhesion
 SHIFT_WITH_ADHESION = ("the first-order response is of the Signorini end (K = 0 at C); with adhesion the end "
                        "of contact is the adhesive balance, whose response to a tension is not computed")
@@ -90,15 +98,19 @@ def tension_shift(model: CreaseModel, adhesion: float = 0.0) -> float:
     """A of lambda(gamma) = lambda - A gamma / (mu L): the first-order shift of the crease's compression by a
     surface tension gamma on the whole surface (the faces in contact keeping theirs), at fixed X_C, from
     ``CreaseModel.tension_response`` on ``model``'s mesh (the branch's: C at 1e-2, T at 1e-3 X_C); NaN
-    with adhesion (``SHIFT_WITH_ADHESION``) or if the solve fails."""
+    with adhesion (``SHIFT_WITH_ADHESION``), if a solve fails, or if the slopes at ``SHIFT_TENSIONS`` differ
+    by more than ``SHIFT_LINEARITY`` (``SHIFT_NOT_DETERMINED``)."""
     if adhesion:
         return math.nan
     try:
-        slope = model.tension_response((SHIFT_TENSION,))[0]
+        slopes = model.tension_response(SHIFT_TENSIONS)
     except ConvergenceError as exc:
         log.warning("no tension shift: %s", exc)
         return math.nan
-    return -slope * fold_observables(model).fold_length
+    if abs(slopes[1] / slopes[0] - 1.0) > SHIFT_LINEARITY:
+        log.warning("no tension shift: the slopes %.6g and %.6g are not linear", *slopes)
+        return math.nan
+    return -slopes[0] * fold_observables(model).fold_length
 
 
 def _secant(model: CreaseModel, value, target: float, *, tol: float, max_iter: int = 8) -> CreaseModel:
@@ -223,7 +235,7 @@ def _tension_summary(shift: float, fold_length: float, config: CreaseConfig) -> 
         # d lambda / d gamma = -A / (mu L), gamma in N/m
         return {**out, "A": shift, "dlambda_dgamma_m_per_N": -shift / (config.modulus * fold_length
                                                                       * config.block_size * 1e-3)}
-    reason = SHIFT_WITH_ADHESION if config.adhesion else "the solve with the tension did not converge"
+    reason = SHIFT_WITH_ADHESION if config.adhesion else SHIFT_NOT_DETERMINED
     return {**out, "A": None, "dlambda_dgamma_m_per_N": None, "reason": reason}
 
 
