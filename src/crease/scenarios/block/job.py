@@ -78,8 +78,8 @@ def crease_state(model: CreaseModel) -> dict:
 
 
 #: the surface tensions (mu H) of the first-order response ``tension_shift``: linear to 4e-5 relative
-#: at L = 0.011 H, and below the 0.15 mu h_T at which the line force on T stalls Newton at h_T = 1e-3 X_C
-#: down to X_C = 0.0014 H (docs/adhesion.md)
+#: at L = 0.011 H, and below the about 0.15 mu h_T at which the line force on T stalls Newton, with
+#: h_T = 1e-3 X_C, for X_C >= 0.002 H (docs/adhesion.md)
 SHIFT_TENSIONS = (1e-7, 3e-7)
 #: the two slopes agree to this, or A is not determined (measured: 4e-5 to 1.3e-4 on the creases of a
 #: branch; 4e-2 on one mesh of X_C = 0.0391 H, whose neighbours at X_C (1 +- 1.5 %) agree to 1e-4 and give
