@@ -189,7 +189,7 @@ def test_the_crease_branch_figure_is_lettered_and_says_when_the_fold_law_is_not_
             kept = np.arange(n) != 2
             np.testing.assert_allclose(shift[0].get_xdata(), L[kept], rtol=1e-14)
             np.testing.assert_array_equal(shift[0].get_ydata(), (0.07 + 0.4 * L)[kept])
-            assert "(c) A of 1 of 6 creases: not determined (not linear in gamma on its mesh)" in texts, texts
+            assert "(c) A of 1 of 6 creases: not determined (not linear in gamma on its mesh, or its solve failed)" in texts, texts
         else:
             assert not fitted and not shift
             assert "(a) L = c sqrt(H (lambda_0 - lambda)): not determined (3 creases (need 4))" in texts, texts

@@ -184,11 +184,11 @@ def _draw_tension_shift(ax, ds) -> None:
                 label="A of lambda(gamma) = lambda - A gamma / (mu L), first order in gamma")
         if not ok.all():
             not_determined(ax, f"A of {np.count_nonzero(~ok)} of {ok.size} creases",
-                           "not linear in gamma on its mesh")
+                           "not linear in gamma on its mesh, or its solve failed")
     else:
         not_determined(ax, "A of lambda(gamma) = lambda - A gamma / (mu L)",
                        "not in this branch" if "tension_shift" not in ds
-                       else "with adhesion, or not linear in gamma on its mesh")
+                       else "with adhesion, or not linear in gamma, or its solve failed")
     ax.set_xlabel("fold length L / H")
     ax.set_ylabel("A")
     panel_title(ax, "c", "a small surface tension")

@@ -69,4 +69,3 @@ def test_adhesive_crease_balances_the_work_of_adhesion_at_less_compression(creas
     # measured 1.22e-3 and 4.44e-3: the power 0.56 over a decade of w
     power = np.log(shifts[1] / shifts[0]) / np.log(10.0)
     assert power == pytest.approx(0.5, abs=0.1)
-

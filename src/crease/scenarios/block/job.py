@@ -21,7 +21,8 @@ from crease.errors import ConvergenceError
 from crease.job import Job
 from crease.fold.observables import edge_intensity, edge_release_rate, fold_observables, tip_fields
 from crease.scenarios.block.config import VANISHING_STRETCH, CreaseConfig
-from crease.scenarios.block.model import CreaseModel, refine_crease, rescaled_crease, solve_crease
+from crease.scenarios.block.model import (COARSE_CUSP, COARSE_TIP, CreaseModel, refine_crease, rescaled_crease,
+                                          solve_crease)
 
 log = logging.getLogger(__name__)
 
@@ -79,7 +80,7 @@ def crease_state(model: CreaseModel) -> dict:
 
 #: the surface tensions (mu H) of the first-order response ``tension_shift``: linear to 4e-5 relative
 #: at L = 0.011 H, and below the about 0.15 mu h_T at which the line force on T stalls Newton, with
-#: h_T = 1e-3 X_C, for X_C >= 0.002 H (docs/adhesion.md)
+#: h_T = COARSE_TIP X_C, for X_C >= 0.002 H (docs/adhesion.md)
 SHIFT_TENSIONS = (1e-7, 3e-7)
 #: the two slopes agree to this, or A is not determined (measured: 4e-5 to 1.3e-4 on the creases of a
 #: branch; 4e-2 on one mesh of X_C = 0.0391 H, whose neighbours at X_C (1 +- 1.5 %) agree to 1e-4 and give
@@ -97,7 +98,7 @@ SHIFT_WITH_ADHESION = ("the first-order response is of the Signorini end (K = 0 
 def tension_shift(model: CreaseModel, adhesion: float = 0.0) -> float:
     """A of lambda(gamma) = lambda - A gamma / (mu L): the first-order shift of the crease's compression by a
     surface tension gamma on the whole surface (the faces in contact keeping theirs), at fixed X_C, from
-    ``CreaseModel.tension_response`` on ``model``'s mesh (the branch's: C at 1e-2, T at 1e-3 X_C); NaN
+    ``CreaseModel.tension_response`` on ``model``'s mesh (the branch's: COARSE_CUSP and COARSE_TIP); NaN
     with adhesion (``SHIFT_WITH_ADHESION``), if a solve fails, or if the slopes at ``SHIFT_TENSIONS`` differ
     by more than ``SHIFT_LINEARITY`` (``SHIFT_NOT_DETERMINED``)."""
     if adhesion:
@@ -198,10 +199,6 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
         "complementarity": (col("complementarity"), "1", "max |min(gap / X_C, traction / mu)|"),
         "active_vertices": (col("active_vertices"), "1", "surface vertices in contact"),
         "dofs": (col("dofs"), "1", "degrees of freedom of the refined mesh"),
-        **({"tension_shift": (np.array([r.get("tension_shift", np.nan) for r in records], dtype=float), "1",
-                              "A of lambda(gamma) = lambda - A gamma / (mu L), first order in a surface tension "
-                              "gamma on the whole surface (NaN: not determined, summary.json says why)")}
-           if any("tension_shift" in r for r in records) else {}),
         "profile_x": ((("step", "profile"), ragged("profile_x", H)), "m",
                       "free surface above C: x from the symmetry line"),
         "profile_y": ((("step", "profile"), ragged("profile_y", H)), "m", "free surface above C: y from C, up"),
@@ -210,6 +207,11 @@ def records_to_dataset(records: list[dict], cfg: CreaseConfig) -> xr.Dataset:
         "traction": ((("step", "contact"), ragged("traction", mu)), "Pa",
                      "normal contact traction along T-C, Cauchy, compressive positive"),
     }
+    if any("tension_shift" in r for r in records):  # not in a bend's branch
+        variables["tension_shift"] = (np.array([r.get("tension_shift", np.nan) for r in records], dtype=float),
+                                      "1", "A of lambda(gamma) = lambda - A gamma / (mu L), first order in a "
+                                      "surface tension gamma on the whole surface (NaN: not determined, "
+                                      "summary.json says why)")
     if all("tip_R" in r for r in records):
         for name, scale, unit, text in (
                 ("tip_Theta", 1.0, "rad", "reference polar angle Theta of the ray from T (from the downward vertical)"),
@@ -230,7 +232,7 @@ def _tension_summary(shift: float, fold_length: float, config: CreaseConfig) -> 
     """The summary's first-order response of the last crease to a surface tension (``tension_shift``)."""
     out = {"law": "lambda(gamma) = lambda - A gamma / (mu L), to first order in gamma / (mu L)",
            "surfaces": "the whole surface, the faces in contact keeping their tension (no adhesion)",
-           "mesh": "the branch's: C at 1e-2 X_C, T at 1e-3 X_C"}
+           "mesh": f"the branch's: C at {COARSE_CUSP:g} X_C, T at {COARSE_TIP:g} X_C"}
     if math.isfinite(shift):
         # d lambda / d gamma = -A / (mu L), gamma in N/m
         return {**out, "A": shift, "dlambda_dgamma_m_per_N": -shift / (config.modulus * fold_length

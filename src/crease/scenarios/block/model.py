@@ -116,6 +116,7 @@ class CreaseModel(CreasedBody):
         self.stretch = 1.0
         self.last_solve: dict | None = None  # the report of the last K = 0 solve (solve_fold)
         self.rescaled_from: tuple[float, float] | None = None  # (X_C, lambda) of the crease rescaled to this
+        self._face_tension: ngs.Parameter | None = None  # the faces' tension term, made by tension_response
 
     # --- state -----------------------------------------------------------------------------------
     #: the reference height of the free surface (T is at (0, 0))
@@ -149,7 +150,7 @@ class CreaseModel(CreasedBody):
         again, with gamma on the free surface beyond C and, if ``faces``, on the faces in contact too (no
         adhesion). The solved state is restored afterwards; the faces' tension term stays in the
         Lagrangian at zero (docs/adhesion.md: what a small tension does to the crease)."""
-        if not hasattr(self, "_face_tension"):
+        if self._face_tension is None:
             self._face_tension = ngs.Parameter(0.0)
             self.body.add_surface_tension(self._face_tension, "fold")
         start, stretch, report = self.state.vec.CreateVector(), self.stretch, self.last_solve
